@@ -1,0 +1,372 @@
+"""Maneuvers as data: a time table of inputs plus initial conditions.
+
+A :class:`Maneuver` holds a strictly increasing time vector (s) and a table of inputs with the
+columns of :data:`fullcar.models.layout.INPUT_NAMES` (SI: steer in rad, torques in N m, road
+heights in m, friction multipliers, disturbance moments in N m). The runner interpolates the
+table linearly at every integration stage. Factories take edge units in their argument names
+(``speed_kph``, ``steer_deg``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..models.layout import (
+    CORNERS,
+    IN_MU,
+    IN_MX,
+    IN_MY,
+    IN_ROAD,
+    IN_STEER,
+    IN_TORQUE,
+    INPUT_NAMES,
+    N_INPUT,
+)
+
+KPH = 1.0 / 3.6
+MAX_STEER = math.radians(45.0)
+
+
+class ManeuverError(ValueError):
+    """A maneuver definition is invalid (the message names the field, value and allowed range)."""
+
+
+@dataclass(frozen=True)
+class Maneuver:
+    """Inputs over time and initial conditions of one simulation.
+
+    Attributes: ``name``; ``duration`` (s); ``speed`` initial forward speed (m/s);
+    ``lateral_velocity`` (m/s) and ``yaw_rate`` (rad/s) initial values; ``time`` (nk,) s;
+    ``table`` (nk, N_INPUT); ``description``; ``vehicle`` the preset the thesis uses with it.
+    """
+
+    name: str
+    duration: float
+    speed: float
+    time: np.ndarray
+    table: np.ndarray
+    lateral_velocity: float = 0.0
+    yaw_rate: float = 0.0
+    description: str = ""
+    vehicle: str | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        t = np.ascontiguousarray(np.asarray(self.time, dtype=float))
+        tab = np.ascontiguousarray(np.asarray(self.table, dtype=float))
+        _check_positive("duration", self.duration, "s")
+        if not (math.isfinite(self.speed) and 0.0 <= self.speed <= 100.0):
+            raise ManeuverError(
+                f"maneuver '{self.name}': speed = {self.speed * 3.6:g} km/h is out of range; "
+                "allowed [0, 360] km/h"
+            )
+        for nm, val, unit in (("lateral_velocity", self.lateral_velocity, "m/s"),
+                              ("yaw_rate", self.yaw_rate, "rad/s")):
+            if not math.isfinite(val) or abs(val) > 50:
+                raise ManeuverError(
+                    f"maneuver '{self.name}': {nm} = {val!r} {unit} must be finite, |.| <= 50"
+                )
+        if t.ndim != 1 or t.size < 2:
+            raise ManeuverError(f"maneuver '{self.name}': time needs at least 2 samples")
+        if tab.shape != (t.size, N_INPUT):
+            raise ManeuverError(
+                f"maneuver '{self.name}': table shape {tab.shape} != ({t.size}, {N_INPUT})"
+            )
+        _check_time("time", t)
+        bad = ~np.isfinite(tab)
+        if bad.any():
+            r, c = np.argwhere(bad)[0]
+            raise ManeuverError(
+                f"maneuver '{self.name}': input '{INPUT_NAMES[c]}' is not finite at t = {t[r]:g} s"
+            )
+        steer = tab[:, IN_STEER]
+        if np.abs(steer).max() > MAX_STEER:
+            raise ManeuverError(
+                f"maneuver '{self.name}': steer {math.degrees(np.abs(steer).max()):g} deg exceeds "
+                "the allowed range [-45, 45] deg (road-wheel angle)"
+            )
+        mu = tab[:, IN_MU : IN_MU + 4]
+        if (mu <= 0).any() or (mu > 3).any():
+            raise ManeuverError(
+                f"maneuver '{self.name}': friction multiplier {mu.min():g}..{mu.max():g} outside "
+                "the allowed range (0, 3]"
+            )
+        object.__setattr__(self, "time", t)
+        object.__setattr__(self, "table", tab)
+
+    @property
+    def speed_kph(self) -> float:
+        """Initial speed, km/h."""
+        return self.speed * 3.6
+
+    def with_duration(self, duration: float) -> Maneuver:
+        """Same inputs over a new duration (s); the table is held beyond its last row."""
+        _check_positive("duration", duration, "s")
+        return replace(self, duration=float(duration))
+
+    def with_initial(self, *, speed_kph: float | None = None, lateral_velocity: float | None = None,
+                     yaw_rate: float | None = None) -> Maneuver:
+        """Copy with new initial speed (km/h), lateral velocity (m/s) or yaw rate (rad/s)."""
+        kw = {}
+        if speed_kph is not None:
+            kw["speed"] = float(speed_kph) * KPH
+        if lateral_velocity is not None:
+            kw["lateral_velocity"] = float(lateral_velocity)
+        if yaw_rate is not None:
+            kw["yaw_rate"] = float(yaw_rate)
+        return replace(self, **kw)
+
+    def mirrored(self) -> Maneuver:
+        """Left-right mirror: steer, yaw rate, lateral velocity and the disturbance roll moment
+        change sign; left and right corner inputs swap."""
+        tab = self.table.copy()
+        tab[:, IN_STEER] *= -1
+        tab[:, IN_MX] *= -1
+        for base in (IN_TORQUE, IN_ROAD, IN_MU):
+            tab[:, [base, base + 1, base + 2, base + 3]] = tab[:, [base + 1, base, base + 3,
+                                                                   base + 2]]
+        return replace(self, table=tab, lateral_velocity=-self.lateral_velocity,
+                       yaw_rate=-self.yaw_rate, name=self.name + "-mirrored")
+
+    def inputs(self, t) -> dict[str, np.ndarray]:
+        """Input channels interpolated at times t (s), keyed by input name (SI)."""
+        tt = np.asarray(t, dtype=float)
+        return {n: np.interp(tt, self.time, self.table[:, j]) for j, n in enumerate(INPUT_NAMES)}
+
+
+def _check_positive(name, value, unit):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or value <= 0:
+        raise ManeuverError(f"{name} = {value!r} {unit} is out of range; allowed (0, inf) {unit}")
+
+
+def _check_time(name, t):
+    if not np.all(np.isfinite(t)):
+        raise ManeuverError(f"{name}: contains NaN or infinite values")
+    d = np.diff(t)
+    if (d <= 0).any():
+        i = int(np.argmax(d <= 0))
+        raise ManeuverError(
+            f"{name}: must be strictly increasing; t[{i}] = {t[i]:g} s, t[{i + 1}] = {t[i + 1]:g} s"
+        )
+
+
+def _empty(time: np.ndarray) -> np.ndarray:
+    tab = np.zeros((time.size, N_INPUT))
+    tab[:, IN_MU : IN_MU + 4] = 1.0
+    return tab
+
+
+def _speed(speed_kph: float) -> float:
+    if isinstance(speed_kph, bool) or not isinstance(speed_kph, (int, float)) or not math.isfinite(
+            speed_kph) or speed_kph < 0:
+        raise ManeuverError(f"speed_kph = {speed_kph!r} is out of range; allowed [0, 360] km/h")
+    return float(speed_kph) * KPH
+
+
+def _grid(duration: float, step: float = 0.005) -> np.ndarray:
+    _check_positive("duration", duration, "s")
+    n = max(int(round(duration / step)), 1)
+    return np.linspace(0.0, duration, n + 1)
+
+
+def _breakpoints(duration: float, *points: float) -> np.ndarray:
+    _check_positive("duration", duration, "s")
+    pts = sorted({0.0, float(duration), *[float(p) for p in points if 0 < p < duration]})
+    return np.array(pts)
+
+
+def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
+    """No inputs: coast straight ahead from ``speed_kph``."""
+    t = _breakpoints(duration)
+    return Maneuver("straight", float(duration), _speed(speed_kph), t, _empty(t),
+                    description=f"coast straight at {speed_kph:g} km/h")
+
+
+def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float = 0.5,
+               duration: float = 8.0, rise_time: float = 0.1) -> Maneuver:
+    """Steer step of ``steer_deg`` (road wheel) at ``t_start`` s, reached linearly in
+    ``rise_time`` s, held to the end."""
+    _check_positive("rise_time", rise_time, "s")
+    t = _breakpoints(duration, t_start, t_start + rise_time)
+    tab = _empty(t)
+    tab[:, IN_STEER] = np.interp(t, [t_start, t_start + rise_time], [0.0, math.radians(steer_deg)])
+    return Maneuver("step-steer", float(duration), _speed(speed_kph), t, tab,
+                    description=f"{steer_deg:g} deg step steer at {speed_kph:g} km/h")
+
+
+def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float = 0.5,
+               duration: float = 10.0, max_deg: float = 10.0) -> Maneuver:
+    """Steer ramp at ``rate_deg_s`` from ``t_start`` up to ``max_deg``, then held (quasi-steady
+    cornering, ISO 4138 style)."""
+    t_end = t_start + abs(max_deg / rate_deg_s)
+    t = _breakpoints(duration, t_start, t_end)
+    tab = _empty(t)
+    tab[:, IN_STEER] = np.interp(t, [t_start, t_end], [0.0, math.radians(max_deg)])
+    return Maneuver("ramp-steer", float(duration), _speed(speed_kph), t, tab,
+                    description=f"steer ramp {rate_deg_s:g} deg/s to {max_deg:g} deg")
+
+
+def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz: float = 0.5,
+               t_start: float = 0.5, duration: float = 8.0, cycles: float | None = None) -> Maneuver:
+    """Sinusoidal steer of ``amplitude_deg`` at ``frequency_hz`` from ``t_start``; ``cycles``
+    limits it to that many periods (then zero)."""
+    _check_positive("frequency_hz", frequency_hz, "Hz")
+    t = _grid(duration)
+    ph = 2 * math.pi * frequency_hz * (t - t_start)
+    on = t >= t_start
+    if cycles is not None:
+        on &= ph <= 2 * math.pi * cycles
+    tab = _empty(t)
+    tab[:, IN_STEER] = np.where(on, math.radians(amplitude_deg) * np.sin(ph), 0.0)
+    return Maneuver("sine-steer", float(duration), _speed(speed_kph), t, tab,
+                    description=f"{amplitude_deg:g} deg sine steer at {frequency_hz:g} Hz")
+
+
+def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: float = 2.5,
+                t_start: float = 0.5, duration: float = 6.0) -> Maneuver:
+    """Single lane change: one full sine period of steer (left, then right)."""
+    m = sine_steer(speed_kph, amplitude_deg, 1.0 / period, t_start, duration, cycles=1)
+    return replace(m, name="lane-change", description=f"single lane change, {amplitude_deg:g} deg")
+
+
+def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 4.0,
+           t_start: float = 0.5, duration: float = 8.0) -> Maneuver:
+    """S-turn of thesis Fig. 17: one steer period, left then right, of ``amplitude_deg`` road
+    wheel angle over ``period`` s (the thesis only draws it; docs/maneuvers.md records the
+    choice)."""
+    m = sine_steer(speed_kph, amplitude_deg, 1.0 / period, t_start, duration, cycles=1)
+    return replace(m, name="s-turn", description=f"S-turn, {amplitude_deg:g} deg, {period:g} s")
+
+
+def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float = 0.5,
+                 ramp_time: float = 1.0, duration: float = 6.0) -> Maneuver:
+    """Steady curve of thesis Fig. 26: steer ramps to ``steer_deg`` over ``ramp_time`` s from
+    ``t_start`` and is held."""
+    m = step_steer(speed_kph, steer_deg, t_start, duration, rise_time=ramp_time)
+    return replace(m, name="steady-curve",
+                   description=f"steady curve, {steer_deg:g} deg at {speed_kph:g} km/h")
+
+
+def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
+              t_start: float = 1.0, length_s: float = 0.1) -> Maneuver:
+    """Add a triangular road bump of ``height`` m lasting ``length_s`` s under the given corners
+    (rear corners meet it when the front ones do; use separate calls to delay them)."""
+    idx = [_corner_index(c) for c in corners]
+    t = np.union1d(maneuver.time, [t_start, t_start + length_s / 2, t_start + length_s])
+    t = t[t <= max(maneuver.time[-1], t_start + length_s)]
+    tab = np.column_stack([np.interp(t, maneuver.time, maneuver.table[:, j])
+                           for j in range(N_INPUT)])
+    bump = np.interp(t, [t_start, t_start + length_s / 2, t_start + length_s], [0, height, 0])
+    for i in idx:
+        tab[:, IN_ROAD + i] += bump
+    return replace(maneuver, time=t, table=tab, name=maneuver.name + "+bump")
+
+
+def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0.3) -> Maneuver:
+    """Set the friction multiplier of the left and right wheels (split-mu surface)."""
+    tab = maneuver.table.copy()
+    tab[:, IN_MU + 0] = mu_left
+    tab[:, IN_MU + 2] = mu_left
+    tab[:, IN_MU + 1] = mu_right
+    tab[:, IN_MU + 3] = mu_right
+    return replace(maneuver, table=tab, name=maneuver.name + "+split-mu")
+
+
+def _corner_index(c: str) -> int:
+    if c not in CORNERS:
+        raise ManeuverError(f"unknown corner '{c}'; valid: {', '.join(CORNERS)}")
+    return CORNERS.index(c)
+
+
+def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
+               speed_kph: float = 60.0, duration: float | None = None,
+               name: str = "table") -> Maneuver:
+    """Maneuver from arrays: ``time_s`` (n,) strictly increasing; ``steer_deg`` (n,) road-wheel
+    steer; ``torque_nm``, ``road_m``, ``mu`` of shape (n, 4) in fl, fr, rl, rr order."""
+    t = np.asarray(time_s, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ManeuverError("time_s must be a 1-D array with at least 2 samples")
+    _check_time("time_s", t)
+    tab = _empty(t)
+
+    def put(label, arr, col, width, scale=1.0):
+        a = np.asarray(arr, dtype=float)
+        shape = (t.size,) if width == 1 else (t.size, 4)
+        if a.shape != shape:
+            raise ManeuverError(f"{label} must have shape {shape}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ManeuverError(f"{label} contains NaN or infinite values")
+        if width == 1:
+            tab[:, col] = a * scale
+        else:
+            tab[:, col : col + 4] = a * scale
+
+    if steer_deg is not None:
+        put("steer_deg", steer_deg, IN_STEER, 1, math.pi / 180)
+    if torque_nm is not None:
+        put("torque_nm", torque_nm, IN_TORQUE, 4)
+    if road_m is not None:
+        put("road_m", road_m, IN_ROAD, 4)
+    if mu is not None:
+        put("mu", mu, IN_MU, 4)
+    dur = float(t[-1]) if duration is None else duration
+    return Maneuver(name, dur, _speed(speed_kph), t, tab, description=f"table maneuver '{name}'")
+
+
+CSV_COLUMNS = (["time_s", "steer_deg"] + [f"torque_{c}_nm" for c in CORNERS]
+               + [f"road_{c}_m" for c in CORNERS] + [f"mu_{c}" for c in CORNERS])
+
+
+def from_csv(path, *, speed_kph: float = 60.0, duration: float | None = None) -> Maneuver:
+    """Maneuver from a CSV file with a header. Required column ``time_s``; optional
+    ``steer_deg``, ``torque_<corner>_nm``, ``road_<corner>_m``, ``mu_<corner>``."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"maneuver file not found: {p}")
+    with p.open(newline="") as fh:
+        reader = csv.reader(fh)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise ManeuverError(f"{p}: empty file") from None
+        unknown = [h for h in header if h not in CSV_COLUMNS]
+        if unknown:
+            raise ManeuverError(f"{p}: unknown columns {unknown}; valid: {', '.join(CSV_COLUMNS)}")
+        if "time_s" not in header:
+            raise ManeuverError(f"{p}: missing column 'time_s'")
+        rows = []
+        for ln, r in enumerate(reader, start=2):
+            if not r:
+                continue
+            try:
+                rows.append([float(v) for v in r])
+            except ValueError:
+                raise ManeuverError(f"{p}: line {ln}: non-numeric value in {r}") from None
+            if len(r) != len(header):
+                raise ManeuverError(f"{p}: line {ln}: {len(r)} values for {len(header)} columns")
+    data = np.array(rows, dtype=float)
+    if data.ndim != 2 or data.shape[0] < 2:
+        raise ManeuverError(f"{p}: needs at least 2 data rows")
+    col = {h: data[:, i] for i, h in enumerate(header)}
+    for h, a in col.items():
+        if not np.all(np.isfinite(a)):
+            raise ManeuverError(f"{p}: column '{h}' contains NaN or infinite values")
+
+    def block(prefix, suffix, default):
+        names = [f"{prefix}_{c}{suffix}" for c in CORNERS]
+        if not any(n in col for n in names):
+            return None
+        return np.column_stack([col.get(n, np.full(data.shape[0], default)) for n in names])
+
+    try:
+        return from_table(col["time_s"], col.get("steer_deg"), torque_nm=block("torque", "_nm", 0),
+                          road_m=block("road", "_m", 0), mu=block("mu", "", 1),
+                          speed_kph=speed_kph, duration=duration, name=p.stem)
+    except ManeuverError as e:
+        raise ManeuverError(f"{p}: {e}") from None

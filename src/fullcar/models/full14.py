@@ -1,0 +1,252 @@
+"""14-DOF nonlinear full-vehicle model (thesis section 2.3, eqs. 14-25, Appendix A).
+
+Formulation (docs/models.md derives it and lists where it departs from the printed equations):
+
+* Planar motion (u, v, yaw rate r) is written in the yaw frame, i.e. the road plane rotating with
+  the heading, for the whole vehicle: sprung mass at the body reference point plus the four
+  unsprung masses at their corners (x_i, y_i). On a flat road gravity has no planar component, so
+  the m g sin(theta) terms of eqs. (14)-(15), which belong to a body-fixed frame, do not appear.
+* The sprung mass rolls about an axis h_r below its c.g. and pitches about an axis h_p below it
+  (Table 4.1). Its c.g. therefore moves by (h_p sin(theta), -h_r sin(phi)) in the plane, and the
+  horizontal force transmitted to it, F_s = m a_cg, acts at the roll and pitch centres: roll
+  moment +h_r F_ys and pitch moment -h_p F_xs. These are the signs the geometry gives (left-turn
+  force rolls the body right side down; braking pitches the nose down); eqs. (7)-(8) print them
+  the other way (thesis-notes). The suspension forces act at the body corners, whose heights
+  change with roll and pitch as y_i sin(phi) - x_i sin(theta) - h_r cos(phi) - h_p cos(theta),
+  so the gravity moment m g h_r sin(phi) of eq. (79) arises from the geometry.
+* The resulting equations have a symmetric mass matrix E (eq. 81) coupling (u, v, r, p, q); it is
+  solved in closed form by block elimination. The model is energy consistent: with no inputs the
+  mechanical energy (:func:`energy14`) can only decrease.
+* Tire loads F_zg = k_t x_t for x_t > 0 and zero in the air (eq. 30); rolling radius r_o - x_t.
+* Roll, pitch and yaw angles are measured from the yaw frame, so their rates are the states
+  (eqs. 22-24 with body rates expressed in that frame).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .corner import corner_forces, wheel_torque
+from .layout import (
+    A_ALPHA,
+    A_AX,
+    A_AY,
+    A_FACT,
+    A_FX,
+    A_FXG,
+    A_FY,
+    A_FYG,
+    A_FZ,
+    A_KAPPA,
+    A_MX,
+    A_MY,
+    A_STEER,
+    A_TORQUE,
+    OMEGA,
+    P_BS,
+    P_DRAG,
+    P_G,
+    P_HP,
+    P_HR,
+    P_JW,
+    P_JX,
+    P_JY,
+    P_JZT,
+    P_KS,
+    P_KT,
+    P_M,
+    P_MT,
+    P_MUS,
+    P_RO,
+    P_SX,
+    P_SY,
+    P_XI,
+    P_YI,
+    PITCH,
+    PITCH_RATE,
+    POS_X,
+    POS_Y,
+    ROLL,
+    ROLL_RATE,
+    S_FACT,
+    S_MU,
+    S_ROADV,
+    S_STEER,
+    S_TORQUE,
+    U,
+    V,
+    W,
+    WU,
+    XS,
+    XT,
+    YAW,
+    YAW_RATE,
+)
+
+
+@njit(cache=True)
+def rhs14(x, s, p, tire, tc, dx, aux):
+    """Time derivative of the 14-DOF state.
+
+    x: state, shape (27,) (layout ``U ... POS_Y``); s: stage inputs, shape (N_STAGE,);
+    p: packed vehicle, shape (N_PARAM,); tire: tire model code; tc: Pacejka coefficients (22,).
+    Writes dx (27,) and aux (N_AUX,) in place.
+    """
+    m = p[P_M]
+    g = p[P_G]
+    hr = p[P_HR]
+    hp = p[P_HP]
+    u = x[U]
+    v = x[V]
+    r = x[YAW_RATE]
+    pr = x[ROLL_RATE]
+    qr = x[PITCH_RATE]
+    ph = x[ROLL]
+    th = x[PITCH]
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    cth = math.cos(th)
+    sth = math.sin(th)
+    delta = s[S_STEER]
+
+    sum_fxg = 0.0
+    sum_fyg = 0.0
+    mz = 0.0
+    sum_fs = 0.0
+    q_roll = 0.0
+    q_pitch = 0.0
+    for i in range(4):
+        xi = p[P_XI + i]
+        yi = p[P_YI + i]
+        xt = x[XT + i]
+        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0
+        radius = p[P_RO] - (xt if xt > 0.0 else 0.0)
+        d_i = delta if i < 2 else 0.0
+        om = x[OMEGA + i]
+        fx, fy, fxg, fyg, alpha, kappa = corner_forces(
+            i, tire, u, v, r, xi, yi, d_i, fz, radius, om, s[S_MU + i], p, tc
+        )
+        tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
+        dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)
+        sum_fxg += fxg
+        sum_fyg += fyg
+        mz += xi * fyg - yi * fxg  # eq. (19)
+        # suspension (eqs. 11-12, A14-A17): compression rate = wheel rate - body corner rate
+        arm_r = yi * cph + hr * sph
+        arm_p = -xi * cth + hp * sth
+        zc_dot = x[W] + arm_r * pr + arm_p * qr
+        xs_dot = x[WU + i] - zc_dot
+        fs = p[P_KS + i] * x[XS + i] + p[P_BS + i] * xs_dot + s[S_FACT + i]
+        dx[XS + i] = xs_dot
+        dx[XT + i] = s[S_ROADV + i] - x[WU + i]  # eq. (A18), flat-road yaw frame
+        dx[WU + i] = (fz - p[P_MUS + i] * g - fs) / p[P_MUS + i]  # eq. (A22)
+        sum_fs += fs
+        q_roll += fs * arm_r
+        q_pitch += fs * arm_p
+        aux[A_FZ + i] = fz
+        aux[A_FX + i] = fx
+        aux[A_FY + i] = fy
+        aux[A_FXG + i] = fxg
+        aux[A_FYG + i] = fyg
+        aux[A_ALPHA + i] = alpha
+        aux[A_KAPPA + i] = kappa
+        aux[A_TORQUE + i] = tau
+        aux[A_FACT + i] = s[S_FACT + i]
+
+    drag = -p[P_DRAG] * u * abs(u)
+    mus_tot = p[P_MT] - m
+    sx = p[P_SX]
+    sy = p[P_SY]
+    vx_cg = u + hp * cth * qr
+    vy_cg = v - hr * cph * pr
+    # right-hand sides of the five coupled equations (x, y, yaw, roll, pitch)
+    rx = sum_fxg + drag + m * hp * sth * qr * qr + m * r * vy_cg + mus_tot * r * v + r * r * sx
+    ry = sum_fyg - m * hr * sph * pr * pr - m * r * vx_cg - mus_tot * r * u + r * r * sy
+    rz = mz - sx * r * u - sy * r * v
+    rphi = q_roll + m * hr * cph * (hr * sph * pr * pr + r * vx_cg)
+    rth = q_pitch + m * hp * cth * (hp * sth * qr * qr + r * vy_cg)
+    # block elimination of the symmetric mass matrix E (eq. 81)
+    cr_ = m * hr * cph
+    cp_ = m * hp * cth
+    jphi = p[P_JX] + cr_ * hr * cph
+    jth = p[P_JY] + cp_ * hp * cth
+    a11 = p[P_MT] - cp_ * cp_ / jth
+    a22 = p[P_MT] - cr_ * cr_ / jphi
+    bx = rx - cp_ * rth / jth
+    by = ry + cr_ * rphi / jphi
+    r_dot = (rz + sy * bx / a11 - sx * by / a22) / (p[P_JZT] - sy * sy / a11 - sx * sx / a22)
+    u_dot = (bx + sy * r_dot) / a11
+    v_dot = (by - sx * r_dot) / a22
+    p_dot = (rphi + cr_ * v_dot) / jphi
+    q_dot = (rth - cp_ * u_dot) / jth
+
+    dx[U] = u_dot
+    dx[V] = v_dot
+    dx[YAW_RATE] = r_dot
+    dx[ROLL_RATE] = p_dot
+    dx[PITCH_RATE] = q_dot
+    dx[W] = (sum_fs - m * g) / m  # eq. (16) in the yaw frame
+    dx[ROLL] = pr
+    dx[PITCH] = qr
+    dx[YAW] = r
+    cps = math.cos(x[YAW])
+    sps = math.sin(x[YAW])
+    dx[POS_X] = u * cps - v * sps
+    dx[POS_Y] = u * sps + v * cps
+
+    ax_cg = u_dot + hp * cth * q_dot - hp * sth * qr * qr - r * vy_cg
+    ay_cg = v_dot - hr * cph * p_dot + hr * sph * pr * pr + r * vx_cg
+    aux[A_AX] = u_dot - r * v
+    aux[A_AY] = v_dot + r * u
+    aux[A_MX] = hr * cph * m * ay_cg
+    aux[A_MY] = -hp * cth * m * ax_cg
+    aux[A_STEER] = delta
+
+
+@njit(cache=True)
+def energy14(x, p):
+    """Mechanical energy of the 14-DOF state, J, up to a constant (flat road).
+
+    Kinetic energy of the sprung mass (c.g. velocity including the roll/pitch pendulum terms),
+    unsprung masses and wheels, plus spring, tire and gravity potential. The sprung c.g. height is
+    recovered from the front-left corner chain: z_cg = -x_t - x_s - dz(phi, theta).
+    """
+    m = p[P_M]
+    g = p[P_G]
+    hr = p[P_HR]
+    hp = p[P_HP]
+    u = x[U]
+    v = x[V]
+    r = x[YAW_RATE]
+    ph = x[ROLL]
+    th = x[PITCH]
+    vx = u + hp * math.cos(th) * x[PITCH_RATE]
+    vy = v - hr * math.cos(ph) * x[ROLL_RATE]
+    e = 0.5 * m * (vx * vx + vy * vy + x[W] * x[W])
+    e += 0.5 * (p[P_JX] * x[ROLL_RATE] ** 2 + p[P_JY] * x[PITCH_RATE] ** 2)
+    jz_s = p[P_JZT]
+    for i in range(4):
+        xi = p[P_XI + i]
+        yi = p[P_YI + i]
+        mu_ = p[P_MUS + i]
+        jz_s -= mu_ * (xi * xi + yi * yi)
+        e += 0.5 * mu_ * ((u - r * yi) ** 2 + (v + r * xi) ** 2 + x[WU + i] ** 2)
+        e += 0.5 * p[P_JW] * x[OMEGA + i] ** 2
+        e += 0.5 * p[P_KS + i] * x[XS + i] ** 2
+        xt = x[XT + i]
+        if xt > 0.0:
+            e += 0.5 * p[P_KT + i] * xt * xt
+        e += mu_ * g * (-xt)
+    e += 0.5 * jz_s * r * r
+    dz = p[P_YI] * math.sin(ph) - hr * math.cos(ph) - p[P_XI] * math.sin(th) - hp * math.cos(th)
+    z_cg = -x[XT] - x[XS] - dz
+    e += m * g * z_cg
+    return e
+
+
+def energy14_series(states: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Energy of each row of a (n, 27) state history, J."""
+    return np.array([energy14(np.ascontiguousarray(s), p) for s in states])

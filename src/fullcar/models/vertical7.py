@@ -1,0 +1,139 @@
+"""7-DOF linear vertical model (thesis section 2.2, eqs. 6-13, Appendix C): 17 states
+x = [z_c', theta, phi, theta', phi', z_s(4), z_t(4), z_u'(4)], inputs u = active forces (4) and
+disturbances w = [z_o'(4), M_x, M_y].
+
+Erratum decided (thesis-notes): with the tire deflection z_t = z_o - z_u of eq. (10), its rate is
+z_o' - z_u', so A[z_t, z_u'] = -1, D[z_t, z_o'] = +1 and the wheel row carries +k_t/m_u; a road
+rising under a wheel pushes that wheel up. The printed a(10,14) = +1 with a(14,10) = -k_t/m_u
+describes z_t = z_u - z_o and is not used. Corner order here is fl, fr, rl, rr; the thesis's
+1..4 = fr, fl, rl, rr.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .layout import (
+    A_ALPHA,
+    A_AX,
+    A_AY,
+    A_FACT,
+    A_FX,
+    A_FXG,
+    A_FY,
+    A_FYG,
+    A_FZ,
+    A_KAPPA,
+    A_MX,
+    A_MY,
+    A_STEER,
+    A_TORQUE,
+    L_PITCH,
+    L_PITCH_RATE,
+    L_ROLL,
+    L_ROLL_RATE,
+    L_ZC_DOT,
+    L_ZS,
+    L_ZT,
+    L_ZU_DOT,
+    N_STATE_7V,
+    P_FZS,
+    P_KT,
+    S_FACT,
+    S_MX,
+    S_MY,
+    S_ROADV,
+)
+
+N_W = 6  # disturbance inputs
+
+
+def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Continuous-time A (17x17), B (17x4), D (17x6) of Appendix C, corner order fl fr rl rr.
+
+    Built from the equations rather than transcribed entry by entry: body rows from eqs. (6)-(8)
+    with f_i = k_i z_si + b_i z_si' + u_i (eq. 11) and z_si = z_ui - z_c - y_i phi + x_i theta
+    (eq. 12: y_i = +b left, -a right; x_i = +c front, -d rear); eq. (9) for the wheels.
+    """
+    m = vehicle.sprung_mass
+    jx, jy = vehicle.roll_inertia, vehicle.pitch_inertia
+    k, bd, kt, mu = vehicle.springs, vehicle.dampers, vehicle.tire_stiffnesses, vehicle.unsprung_masses
+    xi, yi = vehicle.corner_x, vehicle.corner_y
+    n = N_STATE_7V
+    A = np.zeros((n, n))
+    B = np.zeros((n, 4))
+    D = np.zeros((n, N_W))
+    # z_s' = z_u' - z_c' - y_i phi' + x_i theta'
+    zs_dot = np.zeros((4, n))
+    for i in range(4):
+        zs_dot[i, L_ZU_DOT + i] = 1.0
+        zs_dot[i, L_ZC_DOT] = -1.0
+        zs_dot[i, L_ROLL_RATE] = -yi[i]
+        zs_dot[i, L_PITCH_RATE] = xi[i]
+    # suspension force rows f_i = k z_s + b z_s' (+ u_i)
+    f = np.zeros((4, n))
+    for i in range(4):
+        f[i] = bd[i] * zs_dot[i]
+        f[i, L_ZS + i] += k[i]
+    # heave (eq. 6), pitch (eq. 8: pitch moment of f_i is -x_i f_i), roll (eq. 7: +y_i f_i)
+    A[L_ZC_DOT] = f.sum(axis=0) / m
+    B[L_ZC_DOT] = 1.0 / m
+    A[L_PITCH_RATE] = -(xi[:, None] * f).sum(axis=0) / jy
+    B[L_PITCH_RATE] = -xi / jy
+    A[L_ROLL_RATE] = (yi[:, None] * f).sum(axis=0) / jx
+    B[L_ROLL_RATE] = yi / jx
+    D[L_ROLL_RATE, 4] = 1.0 / jx
+    D[L_PITCH_RATE, 5] = 1.0 / jy
+    A[L_PITCH, L_PITCH_RATE] = 1.0
+    A[L_ROLL, L_ROLL_RATE] = 1.0
+    for i in range(4):
+        A[L_ZS + i] = zs_dot[i]
+        A[L_ZT + i, L_ZU_DOT + i] = -1.0
+        D[L_ZT + i, i] = 1.0
+        # wheel (eq. 9): m_u z_u'' = k_t z_t - f_i
+        A[L_ZU_DOT + i] = -f[i] / mu[i]
+        A[L_ZU_DOT + i, L_ZT + i] += kt[i] / mu[i]
+        B[L_ZU_DOT + i, i] = -1.0 / mu[i]
+    return A, B, D
+
+
+def pack_linear(vehicle) -> np.ndarray:
+    """[A | B | D] as one (17, 27) array for the compiled right-hand side."""
+    A, B, D = linear_matrices(vehicle)
+    return np.ascontiguousarray(np.hstack([A, B, D]))
+
+
+@njit(cache=True)
+def rhs7v(x, s, p, lin, dx, aux):
+    """x' = A x + B u + D w (eq. 68). u = active forces s[S_FACT:], w = road velocities and
+    the roll/pitch disturbance moments. Writes dx (17,) and aux in place; tire loads are
+    F_zg,static + k_t z_t."""
+    n = N_STATE_7V
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += lin[i, j] * x[j]
+        for j in range(4):
+            acc += lin[i, n + j] * s[S_FACT + j]
+        for j in range(4):
+            acc += lin[i, n + 4 + j] * s[S_ROADV + j]
+        acc += lin[i, n + 8] * s[S_MX] + lin[i, n + 9] * s[S_MY]
+        dx[i] = acc
+    for i in range(4):
+        aux[A_FZ + i] = p[P_FZS + i] + p[P_KT + i] * x[L_ZT + i]
+        aux[A_FX + i] = 0.0
+        aux[A_FY + i] = 0.0
+        aux[A_FXG + i] = 0.0
+        aux[A_FYG + i] = 0.0
+        aux[A_ALPHA + i] = 0.0
+        aux[A_KAPPA + i] = 0.0
+        aux[A_TORQUE + i] = 0.0
+        aux[A_FACT + i] = s[S_FACT + i]
+    aux[A_AX] = 0.0
+    aux[A_AY] = 0.0
+    aux[A_MX] = s[S_MX]
+    aux[A_MY] = s[S_MY]
+    aux[A_STEER] = 0.0
+
+

@@ -1,0 +1,392 @@
+"""Vehicle parameters: a frozen dataclass whose fields carry unit, description, bounds and the
+thesis symbol (Table 4.1), plus the values the thesis leaves open.
+
+Corners are ordered ``fl, fr, rl, rr`` in every array. The thesis numbers them 1 = right front,
+2 = left front, 3 = left rear, 4 = right rear; ``a`` is the c.g. to the right wheels, ``b`` to the
+left wheels, ``c`` to the front axle and ``d`` to the rear axle.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .fields import ParameterError, check_value, describe, param, validate_dataclass
+
+GRAVITY = 9.81
+"""Gravitational acceleration, m/s^2."""
+
+CORNERS = ("fl", "fr", "rl", "rr")
+"""Corner names in array order."""
+
+THESIS_WHEEL_NUMBER = {"fr": 1, "fl": 2, "rl": 3, "rr": 4}
+"""Thesis wheel numbering of each corner (section 2.1)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Vehicle:
+    """Parameters of the 14-DOF vehicle (thesis Table 4.1 and section 2).
+
+    All values SI. Quantities that differ front/rear on real cars are given per axle.
+    Build with :func:`fullcar.vehicle`, :func:`fullcar.load_vehicle`, or directly; use
+    ``dataclasses.replace(v, spring_front=40e3)`` for sweeps (validation runs again).
+    """
+
+    name: str = "custom"
+    description: str = ""
+    # --- masses and inertias (Table 4.1) ---
+    sprung_mass: float = param(unit="kg", doc="sprung mass", lo=0, lo_open=True, symbol="m")
+    unsprung_mass_front: float = param(
+        unit="kg", doc="unsprung (wheel) mass per front corner", lo=0, lo_open=True, symbol="m_u1,2"
+    )
+    unsprung_mass_rear: float = param(
+        unit="kg", doc="unsprung (wheel) mass per rear corner", lo=0, lo_open=True, symbol="m_u3,4"
+    )
+    roll_inertia: float = param(
+        unit="kg m^2", doc="sprung-mass roll inertia about its c.g.", lo=0, lo_open=True,
+        symbol="J_x",
+    )
+    pitch_inertia: float = param(
+        unit="kg m^2", doc="sprung-mass pitch inertia about its c.g.", lo=0, lo_open=True,
+        symbol="J_y",
+    )
+    yaw_inertia: float = param(
+        unit="kg m^2", doc="sprung-mass yaw inertia about its c.g.", lo=0, lo_open=True,
+        symbol="J_z",
+    )
+    # --- geometry ---
+    cg_to_front_axle: float = param(
+        unit="m", doc="c.g. to front axle", lo=0, hi=5, hi_open=False, symbol="c"
+    )
+    cg_to_rear_axle: float = param(unit="m", doc="c.g. to rear axle", lo=0, hi=5, symbol="d")
+    half_track_right: float = param(
+        unit="m", doc="c.g. to the right wheels", lo=0, lo_open=True, hi=2, symbol="a"
+    )
+    half_track_left: float = param(
+        unit="m", doc="c.g. to the left wheels", lo=0, lo_open=True, hi=2, symbol="b"
+    )
+    cg_height: float = param(
+        unit="m", doc="sprung-mass c.g. height above ground", lo=0, lo_open=True, hi=3,
+        symbol="h",
+    )
+    cg_to_roll_axis: float = param(
+        unit="m", doc="c.g. height above the roll axis", lo=0, hi=3, symbol="h_r"
+    )
+    cg_to_pitch_axis: float = param(
+        unit="m", doc="c.g. height above the pitch axis", lo=0, hi=3, symbol="h_p"
+    )
+    # --- suspension ---
+    spring_front: float = param(
+        unit="N/m", doc="front suspension stiffness per corner", lo=0, lo_open=True, symbol="k_1,2"
+    )
+    spring_rear: float = param(
+        unit="N/m", doc="rear suspension stiffness per corner", lo=0, lo_open=True, symbol="k_3,4"
+    )
+    damper_front: float = param(
+        unit="N s/m", doc="front suspension damping per corner", lo=0, symbol="b_1,2"
+    )
+    damper_rear: float = param(
+        unit="N s/m", doc="rear suspension damping per corner", lo=0, symbol="b_3,4"
+    )
+    # --- tires ---
+    tire_radius: float = param(
+        unit="m", doc="unloaded tire radius", lo=0, lo_open=True, hi=2, symbol="r_o"
+    )
+    tire_stiffness_front: float = param(
+        unit="N/m", doc="front tire vertical stiffness", lo=0, lo_open=True, symbol="k_t1,2"
+    )
+    tire_stiffness_rear: float = param(
+        unit="N/m", doc="rear tire vertical stiffness", lo=0, lo_open=True, symbol="k_t3,4"
+    )
+    cornering_stiffness_front: float = param(
+        unit="N/rad", doc="linear-tire cornering stiffness per front tire", lo=0, lo_open=True,
+        symbol="C_a1,2",
+    )
+    cornering_stiffness_rear: float = param(
+        unit="N/rad", doc="linear-tire cornering stiffness per rear tire", lo=0, lo_open=True,
+        symbol="C_a3,4",
+    )
+    longitudinal_stiffness_front: float = param(
+        unit="N", doc="linear-tire longitudinal stiffness per front tire (per unit slip ratio)",
+        lo=0, lo_open=True, symbol="C_t1,2",
+    )
+    longitudinal_stiffness_rear: float = param(
+        unit="N", doc="linear-tire longitudinal stiffness per rear tire (per unit slip ratio)",
+        lo=0, lo_open=True, symbol="C_t3,4",
+    )
+    # --- values the thesis leaves open (see docs/parameters.md) ---
+    wheel_inertia: float = param(
+        1.0, unit="kg m^2", doc="wheel spin inertia per corner", lo=0, lo_open=True, symbol="J_w"
+    )
+    friction: float = param(
+        1.0, unit="-", doc="tire-road friction coefficient scale", lo=0, lo_open=True, hi=3,
+        symbol="mu",
+    )
+    max_brake_torque: float = param(
+        3000.0, unit="N m", doc="largest brake torque per wheel", lo=0, lo_open=True
+    )
+    max_drive_torque: float = param(
+        1500.0, unit="N m", doc="largest drive torque per wheel (torque vectoring)", lo=0
+    )
+    max_active_force: float = param(
+        10000.0, unit="N", doc="largest active-suspension actuator force per corner", lo=0
+    )
+    steering_ratio: float = param(
+        16.0, unit="-", doc="steering-wheel to road-wheel angle ratio", lo=1, hi=50
+    )
+    width: float = param(1.8, unit="m", doc="overall vehicle width", lo=0, lo_open=True, hi=5)
+    rolling_resistance: float = param(
+        0.0, unit="-", doc="rolling-resistance coefficient (force / vertical load)", lo=0, hi=0.1
+    )
+    drag_area: float = param(
+        0.0, unit="m^2", doc="aerodynamic drag coefficient times frontal area (C_d A)", lo=0, hi=5
+    )
+    air_density: float = param(1.2, unit="kg/m^3", doc="air density", lo=0, lo_open=True, hi=2)
+
+    def __post_init__(self) -> None:
+        validate_dataclass(self, f"vehicle '{self.name}'")
+        if self.cg_to_front_axle + self.cg_to_rear_axle <= 0:
+            raise ParameterError(
+                f"vehicle '{self.name}': wheelbase c + d = "
+                f"{self.cg_to_front_axle + self.cg_to_rear_axle:g} m must be > 0"
+            )
+        for axle in ("front", "rear"):
+            defl = self.static_tire_deflection[0 if axle == "front" else 2]
+            if defl >= self.tire_radius:
+                raise ParameterError(
+                    f"vehicle '{self.name}': static {axle} tire deflection {defl:g} m exceeds the "
+                    f"tire radius {self.tire_radius:g} m; raise tire_stiffness_{axle}"
+                )
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def wheelbase(self) -> float:
+        """c + d, m."""
+        return self.cg_to_front_axle + self.cg_to_rear_axle
+
+    @property
+    def track(self) -> float:
+        """a + b, m."""
+        return self.half_track_right + self.half_track_left
+
+    @property
+    def unsprung_masses(self) -> np.ndarray:
+        """Unsprung mass per corner, kg, shape (4,) in fl, fr, rl, rr order."""
+        f, r = self.unsprung_mass_front, self.unsprung_mass_rear
+        return np.array([f, f, r, r])
+
+    @property
+    def total_mass(self) -> float:
+        """m_T = m + sum(m_u), kg (eq. 1)."""
+        return self.sprung_mass + float(self.unsprung_masses.sum())
+
+    @property
+    def corner_x(self) -> np.ndarray:
+        """Longitudinal corner positions from the sprung c.g., m, shape (4,): c, c, -d, -d."""
+        c, d = self.cg_to_front_axle, self.cg_to_rear_axle
+        return np.array([c, c, -d, -d])
+
+    @property
+    def corner_y(self) -> np.ndarray:
+        """Lateral corner positions from the sprung c.g., m, shape (4,): b, -a, b, -a."""
+        a, b = self.half_track_right, self.half_track_left
+        return np.array([b, -a, b, -a])
+
+    @property
+    def springs(self) -> np.ndarray:
+        """Suspension stiffness per corner, N/m, shape (4,)."""
+        return np.array([self.spring_front] * 2 + [self.spring_rear] * 2)
+
+    @property
+    def dampers(self) -> np.ndarray:
+        """Suspension damping per corner, N s/m, shape (4,)."""
+        return np.array([self.damper_front] * 2 + [self.damper_rear] * 2)
+
+    @property
+    def tire_stiffnesses(self) -> np.ndarray:
+        """Tire vertical stiffness per corner, N/m, shape (4,)."""
+        return np.array([self.tire_stiffness_front] * 2 + [self.tire_stiffness_rear] * 2)
+
+    @property
+    def cornering_stiffnesses(self) -> np.ndarray:
+        """Linear cornering stiffness per tire, N/rad, shape (4,)."""
+        return np.array([self.cornering_stiffness_front] * 2 + [self.cornering_stiffness_rear] * 2)
+
+    @property
+    def longitudinal_stiffnesses(self) -> np.ndarray:
+        """Linear longitudinal stiffness per tire, N, shape (4,)."""
+        f, r = self.longitudinal_stiffness_front, self.longitudinal_stiffness_rear
+        return np.array([f, f, r, r])
+
+    @property
+    def static_sprung_share(self) -> np.ndarray:
+        """Sprung weight carried by each corner at rest, N, shape (4,).
+
+        Corner fl carries a*d/((a+b)(c+d)) * m g, fr carries b*d/(...) m g, and so on: the
+        sprung part of thesis eqs. (31)-(34).
+        """
+        a, b = self.half_track_right, self.half_track_left
+        c, d = self.cg_to_front_axle, self.cg_to_rear_axle
+        w = self.sprung_mass * GRAVITY / ((a + b) * (c + d))
+        return np.array([a * d, b * d, a * c, b * c]) * w
+
+    @property
+    def static_wheel_loads(self) -> np.ndarray:
+        """Static vertical tire loads F_zg,static, N, shape (4,) (thesis eqs. 31-34)."""
+        return self.static_sprung_share + self.unsprung_masses * GRAVITY
+
+    @property
+    def static_suspension_deflection(self) -> np.ndarray:
+        """Static suspension compression, m, shape (4,): sprung share / k_i.
+
+        Thesis eq. (85) with its label fixed (eqs. 85/86 are swapped, see thesis-notes).
+        """
+        return self.static_sprung_share / self.springs
+
+    @property
+    def static_tire_deflection(self) -> np.ndarray:
+        """Static tire compression, m, shape (4,): (sprung share + m_u g) / k_t.
+
+        Thesis eq. (86) with its label fixed.
+        """
+        return self.static_wheel_loads / self.tire_stiffnesses
+
+    @property
+    def composite_cg_x(self) -> float:
+        """Longitudinal position of the c.g. of sprung plus unsprung masses from the sprung c.g., m."""
+        return float((self.unsprung_masses * self.corner_x).sum() / self.total_mass)
+
+    @property
+    def understeer_gradient(self) -> float:
+        """Linear understeer gradient K, rad/(m/s^2), with delta = L/R + K a_y.
+
+        Uses the linear cornering stiffnesses (two tires per axle) and the composite c.g. of
+        sprung and unsprung masses. Positive K is understeer. Equivalent to the u^2 term of
+        thesis eq. (48): K = m_T (d - c) / (2 L C_alpha) for equal front and rear C_alpha.
+        """
+        L = self.wheelbase
+        xg = self.composite_cg_x
+        lf = self.cg_to_front_axle - xg
+        lr = self.cg_to_rear_axle + xg
+        cf = 2.0 * self.cornering_stiffness_front
+        cr = 2.0 * self.cornering_stiffness_rear
+        return self.total_mass / L * (lr / cf - lf / cr)
+
+    @property
+    def understeer_gradient_deg_per_g(self) -> float:
+        """Linear understeer gradient in deg/g (edge unit), positive = understeer."""
+        return math.degrees(self.understeer_gradient * GRAVITY)
+
+    # ------------------------------------------------------------------ I/O
+    def to_dict(self) -> dict:
+        """All fields as a plain dict (SI values)."""
+        return dataclasses.asdict(self)
+
+    def to_toml(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Write the vehicle as TOML. Refuses to overwrite an existing file unless asked."""
+        p = Path(path)
+        if p.exists() and not overwrite:
+            raise FileExistsError(f"{p} exists; pass overwrite=True to replace it")
+        p.write_text(_to_toml_text(self))
+        return p
+
+    @classmethod
+    def parameters(cls) -> list[dict]:
+        """Documentation rows (name, symbol, unit, doc, range, default) of every parameter."""
+        return describe(cls)
+
+
+def _toml_str(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _to_toml_text(v: Vehicle) -> str:
+    lines = ["# fullcar vehicle parameters (SI units)", f"name = {_toml_str(v.name)}"]
+    lines.append(f"description = {_toml_str(v.description)}")
+    lines.append("")
+    lines.append("[vehicle]")
+    for f in dataclasses.fields(v):
+        if "unit" not in f.metadata:
+            continue
+        lines.append(f"{f.name} = {float(getattr(v, f.name))!r}  # {f.metadata['unit']}")
+    return "\n".join(lines) + "\n"
+
+
+def _param_fields() -> dict[str, dataclasses.Field]:
+    return {f.name: f for f in dataclasses.fields(Vehicle) if "unit" in f.metadata}
+
+
+def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
+    """Build a :class:`Vehicle` from a parsed TOML document (``name``, ``description``,
+    ``[vehicle]`` table). Unknown, missing, mistyped, non-finite or out-of-range values raise
+    :class:`ParameterError` naming ``source`` and the field."""
+    top_allowed = {"name", "description", "vehicle"}
+    for k in data:
+        if k not in top_allowed:
+            raise ParameterError(f"{source}: unknown key '{k}'; allowed: {sorted(top_allowed)}")
+    table = data.get("vehicle")
+    if not isinstance(table, dict):
+        raise ParameterError(f"{source}: missing table [vehicle]")
+    fields = _param_fields()
+    for k in table:
+        if k not in fields:
+            raise ParameterError(
+                f"{source}: unknown key '{k}' in [vehicle]; valid keys: {', '.join(fields)}"
+            )
+    kwargs: dict = {}
+    for name, f in fields.items():
+        if name not in table:
+            if f.default is dataclasses.MISSING:
+                raise ParameterError(
+                    f"{source}: missing required key '{name}' ({f.metadata['doc']}, "
+                    f"{f.metadata['unit']})"
+                )
+            continue
+        kwargs[name] = check_value(source, name, table[name], f.metadata)
+    for key in ("name", "description"):
+        if key in data:
+            if not isinstance(data[key], str):
+                raise ParameterError(f"{source}: '{key}' must be a string, got {data[key]!r}")
+            kwargs[key] = data[key]
+    try:
+        return Vehicle(**kwargs)
+    except ParameterError as e:
+        raise ParameterError(f"{source}: {e}") from None
+
+
+def load_vehicle(path: str | Path) -> Vehicle:
+    """Read a vehicle TOML file; every bad value is reported with the file and field name."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"vehicle file not found: {p}")
+    try:
+        data = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise ParameterError(f"{p}: not valid TOML: {e}") from None
+    return vehicle_from_dict(data, source=str(p))
+
+
+PRESETS = ("oversteer", "understeer", "neutral")
+"""Names of the shipped presets (thesis Table 4.1, with the thesis's names)."""
+
+
+def vehicle(name: str = "neutral", **overrides: float) -> Vehicle:
+    """A shipped preset by name (``oversteer``, ``understeer``, ``neutral``), or a TOML path.
+
+    Keyword overrides replace fields, e.g. ``vehicle("neutral", friction=0.5)``.
+    """
+    if name in PRESETS:
+        text = resources.files("fullcar.params").joinpath(f"presets/{name}.toml").read_text()
+        v = vehicle_from_dict(tomllib.loads(text), source=f"preset '{name}'")
+    elif Path(name).suffix == ".toml" or Path(name).is_file():
+        v = load_vehicle(name)
+    else:
+        raise ValueError(f"unknown vehicle '{name}'; valid presets: {', '.join(PRESETS)} "
+                         "or a path to a .toml file")
+    return dataclasses.replace(v, **overrides) if overrides else v

@@ -1,0 +1,396 @@
+"""The compiled simulation loop: fixed-step RK4 (eqs. 83-84) over any plant, with sampled
+controllers, event detection and logging. A single run is a batch of one (:func:`run_batch`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..control.kernels import N_COUT, N_CSTATE, O_FACT, O_PITCH_REF, O_ROLL_REF, O_SURFACE
+from ..control.kernels import O_TORQUE, O_YAW_RATE_REF, control_step
+from ..models.full14 import rhs14
+from ..models.horizontal7 import rhs7h
+from ..models.layout import (
+    A_ALPHA,
+    A_AX,
+    A_AY,
+    A_FACT,
+    A_FX,
+    A_FY,
+    A_FZ,
+    A_KAPPA,
+    A_MX,
+    A_MY,
+    A_STEER,
+    A_TORQUE,
+    H_OMEGA,
+    H_U,
+    H_V,
+    H_X,
+    H_Y,
+    H_YAW,
+    H_YAW_RATE,
+    IN_MU,
+    IN_MX,
+    IN_MY,
+    IN_ROAD,
+    IN_STEER,
+    IN_TORQUE,
+    L_PITCH,
+    L_PITCH_RATE,
+    L_ROLL,
+    L_ROLL_RATE,
+    L_ZC_DOT,
+    L_ZS,
+    L_ZT,
+    L_ZU_DOT,
+    N_AUX,
+    N_STAGE,
+    OMEGA,
+    P_VLOW,
+    PITCH,
+    PITCH_RATE,
+    POS_X,
+    POS_Y,
+    ROLL,
+    ROLL_RATE,
+    S_FACT,
+    S_MU,
+    S_MX,
+    S_MY,
+    S_ROADV,
+    S_STEER,
+    S_TORQUE,
+    U,
+    V,
+    W,
+    WU,
+    XS,
+    XT,
+    YAW,
+    YAW_RATE,
+)
+from ..models.vertical7 import rhs7v
+from .signals import (
+    G_ALPHA,
+    G_AX,
+    G_AY,
+    G_BETA,
+    G_FACT,
+    G_FX,
+    G_FY,
+    G_FZ,
+    G_KAPPA,
+    G_MX,
+    G_MY,
+    G_OMEGA,
+    G_PITCH,
+    G_PITCH_RATE,
+    G_PITCH_REF,
+    G_ROLL,
+    G_ROLL_RATE,
+    G_ROLL_REF,
+    G_SPEED,
+    G_STEER,
+    G_SURFACE,
+    G_SUSP,
+    G_TIME,
+    G_TIRE,
+    G_TORQUE,
+    G_TORQUE_CMD,
+    G_U,
+    G_V,
+    G_W,
+    G_WU,
+    G_X,
+    G_Y,
+    G_YAW,
+    G_YAW_RATE,
+    G_YAW_RATE_REF,
+    N_SIG,
+)
+
+MODEL_14 = 0
+MODEL_7H = 1
+MODEL_7V = 2
+
+EV_NONE = 0
+EV_NAN = 1
+EV_ROLL = 2
+EV_PITCH = 3
+EV_LIFTOFF = 4
+EVENT_KINDS = {EV_NAN: "nan", EV_ROLL: "roll_limit", EV_PITCH: "pitch_limit",
+               EV_LIFTOFF: "wheel_liftoff"}
+
+# limits array layout: roll and pitch limits (rad), lift-off time (s), and the wheel-spin
+# stiffness coefficient C_max r_o^2 / J_w (m/s^2 ... i.e. lambda * speed, m/s^2) and the
+# speed-independent stiffest rate (1/s) used to schedule sub-steps
+LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_SPIN_COEF, LIM_RATE0, LIM_STAB = 0, 1, 2, 3, 4, 5
+N_LIMITS = 6
+
+# event record layout: kind, time, value, samples written
+E_KIND, E_TIME, E_VALUE, E_NVALID = 0, 1, 2, 3
+N_EVENT = 4
+
+
+@njit(cache=True)
+def _rhs(model, x, s, p, tire, tc, lin, dx, aux):
+    if model == MODEL_14:
+        rhs14(x, s, p, tire, tc, dx, aux)
+    elif model == MODEL_7H:
+        rhs7h(x, s, p, tire, tc, dx, aux)
+    else:
+        rhs7v(x, s, p, lin, dx, aux)
+
+
+@njit(cache=True)
+def _stage_inputs(t, tt, tab, hint, cout, s):
+    """Interpolate the maneuver table at time t into the stage vector s, add held commands.
+
+    Linear interpolation between table rows, held at the ends; the road velocity is the slope of
+    the piecewise-linear road height. Returns the row index for the next call.
+    """
+    nk = tt.size
+    k = hint
+    while k < nk - 2 and tt[k + 1] <= t:
+        k += 1
+    while k > 0 and tt[k] > t:
+        k -= 1
+    t0 = tt[k]
+    t1 = tt[k + 1]
+    inside = t >= t0 and t < t1
+    f = (t - t0) / (t1 - t0)
+    if f < 0.0:
+        f = 0.0
+    elif f > 1.0:
+        f = 1.0
+    g = 1.0 - f
+    s[S_STEER] = g * tab[k, IN_STEER] + f * tab[k + 1, IN_STEER]
+    for i in range(4):
+        s[S_TORQUE + i] = g * tab[k, IN_TORQUE + i] + f * tab[k + 1, IN_TORQUE + i] + cout[
+            O_TORQUE + i
+        ]
+        s[S_FACT + i] = cout[O_FACT + i]
+        s[S_MU + i] = g * tab[k, IN_MU + i] + f * tab[k + 1, IN_MU + i]
+        if inside:
+            s[S_ROADV + i] = (tab[k + 1, IN_ROAD + i] - tab[k, IN_ROAD + i]) / (t1 - t0)
+        else:
+            s[S_ROADV + i] = 0.0
+    s[S_MX] = g * tab[k, IN_MX] + f * tab[k + 1, IN_MX]
+    s[S_MY] = g * tab[k, IN_MY] + f * tab[k + 1, IN_MY]
+    return k
+
+
+@njit(cache=True)
+def _fill_row(model, t, x, dx, aux, p, cout, row):
+    """Write the logged signals of one sample (layout of :mod:`.signals`)."""
+    for j in range(N_SIG):
+        row[j] = math.nan
+    row[G_TIME] = t
+    if model == MODEL_14:
+        u = x[U]
+        v = x[V]
+        row[G_X] = x[POS_X]
+        row[G_Y] = x[POS_Y]
+        row[G_W] = x[W]
+        row[G_ROLL] = x[ROLL]
+        row[G_PITCH] = x[PITCH]
+        row[G_YAW] = x[YAW]
+        row[G_ROLL_RATE] = x[ROLL_RATE]
+        row[G_PITCH_RATE] = x[PITCH_RATE]
+        row[G_YAW_RATE] = x[YAW_RATE]
+        for i in range(4):
+            row[G_OMEGA + i] = x[OMEGA + i]
+            row[G_SUSP + i] = x[XS + i]
+            row[G_TIRE + i] = x[XT + i]
+            row[G_WU + i] = x[WU + i]
+    elif model == MODEL_7H:
+        u = x[H_U]
+        v = x[H_V]
+        row[G_X] = x[H_X]
+        row[G_Y] = x[H_Y]
+        row[G_YAW] = x[H_YAW]
+        row[G_YAW_RATE] = x[H_YAW_RATE]
+        for i in range(4):
+            row[G_OMEGA + i] = x[H_OMEGA + i]
+    else:
+        u = math.nan
+        v = math.nan
+        row[G_W] = x[L_ZC_DOT]
+        row[G_ROLL] = x[L_ROLL]
+        row[G_PITCH] = x[L_PITCH]
+        row[G_ROLL_RATE] = x[L_ROLL_RATE]
+        row[G_PITCH_RATE] = x[L_PITCH_RATE]
+        for i in range(4):
+            row[G_SUSP + i] = x[L_ZS + i]
+            row[G_TIRE + i] = x[L_ZT + i]
+            row[G_WU + i] = x[L_ZU_DOT + i]
+    row[G_U] = u
+    row[G_V] = v
+    row[G_SPEED] = math.sqrt(u * u + v * v)
+    row[G_BETA] = math.atan2(v, abs(u)) if u == u else math.nan
+    row[G_AX] = aux[A_AX]
+    row[G_AY] = aux[A_AY]
+    row[G_STEER] = aux[A_STEER]
+    row[G_MX] = aux[A_MX]
+    row[G_MY] = aux[A_MY]
+    for i in range(4):
+        row[G_FZ + i] = aux[A_FZ + i]
+        row[G_FX + i] = aux[A_FX + i]
+        row[G_FY + i] = aux[A_FY + i]
+        row[G_ALPHA + i] = aux[A_ALPHA + i]
+        row[G_KAPPA + i] = aux[A_KAPPA + i]
+        row[G_TORQUE + i] = aux[A_TORQUE + i]
+        row[G_TORQUE_CMD + i] = cout[O_TORQUE + i]
+        row[G_FACT + i] = aux[A_FACT + i]
+    row[G_YAW_RATE_REF] = cout[O_YAW_RATE_REF]
+    row[G_SURFACE] = cout[O_SURFACE]
+    row[G_ROLL_REF] = cout[O_ROLL_REF]
+    row[G_PITCH_REF] = cout[O_PITCH_REF]
+
+
+@njit(cache=True)
+def auto_substeps(dt, x, model, p, limits):
+    """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
+
+    The stiffest mode of the horizontal models is the wheel spin against the slip stiffness:
+    lambda ~ C_max r_o^2 / (J_w max(u_min, v_low)). It is stiff only at low speed, so the count
+    is scheduled on the current speed (docs/models.md).
+    """
+    if model == MODEL_7V:
+        u_min = 1e9
+    elif model == MODEL_14:
+        u_min = abs(x[U]) - abs(x[YAW_RATE]) * 1.0
+    else:
+        u_min = abs(x[H_U]) - abs(x[H_YAW_RATE]) * 1.0
+    vlow = p[P_VLOW]
+    if not (u_min > vlow):
+        u_min = vlow
+    lam = limits[LIM_SPIN_COEF] / u_min + limits[LIM_RATE0]
+    n = int(math.ceil(dt * lam / limits[LIM_STAB]))
+    if n < 1:
+        n = 1
+    return n
+
+
+@njit(cache=True)
+def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, limits,
+               out, xout, ev):
+    """Integrate one run and log ``nout`` samples spaced ``dt`` apart.
+
+    RK4 with ``nsub`` sub-steps per sample (h = dt / nsub); the maneuver inputs are interpolated at
+    every stage time, controller commands are computed at each sample and held. out: (nout, N_SIG)
+    signals; xout: (nout, nx) states; ev: (N_EVENT,) event record. Rows after an event stay NaN.
+    """
+    nx = x0.size
+    x = x0.copy()
+    xt = np.empty(nx)
+    k1 = np.empty(nx)
+    k2 = np.empty(nx)
+    k3 = np.empty(nx)
+    k4 = np.empty(nx)
+    aux = np.zeros(N_AUX)
+    s = np.zeros(N_STAGE)
+    cs = np.zeros(N_CSTATE)
+    cout = np.zeros(N_COUT)
+    row = np.empty(N_SIG)
+    h = dt
+    hint = 0
+    lift = 0
+    ev[E_KIND] = EV_NONE
+    ev[E_TIME] = math.nan
+    ev[E_VALUE] = math.nan
+    ev[E_NVALID] = nout
+    for j in range(out.shape[0]):
+        for c in range(out.shape[1]):
+            out[j, c] = math.nan
+    for k in range(nout):
+        t = k * dt
+        hint = _stage_inputs(t, tt, tab, hint, cout, s)
+        _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+        if ctrl != 0:
+            _fill_row(model, t, x, k1, aux, p, cout, row)
+            control_step(ctrl, t, dt, row, p, cp, cs, cout)
+            hint = _stage_inputs(t, tt, tab, hint, cout, s)
+            _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+        _fill_row(model, t, x, k1, aux, p, cout, row)
+        for c in range(N_SIG):
+            out[k, c] = row[c]
+        for c in range(nx):
+            xout[k, c] = x[c]
+        # validity checks
+        kind = EV_NONE
+        value = 0.0
+        for c in range(nx):
+            if not math.isfinite(x[c]):
+                kind = EV_NAN
+                value = c
+                break
+        if kind == EV_NONE and abs(row[G_ROLL]) > limits[LIM_ROLL]:
+            kind = EV_ROLL
+            value = row[G_ROLL]
+        if kind == EV_NONE and abs(row[G_PITCH]) > limits[LIM_PITCH]:
+            kind = EV_PITCH
+            value = row[G_PITCH]
+        if kind == EV_NONE and model == MODEL_14:
+            airborne = False
+            for i in range(4):
+                if row[G_FZ + i] <= 0.0:
+                    airborne = True
+                    value = i
+            lift = lift + 1 if airborne else 0
+            if lift * dt > limits[LIM_LIFTOFF_TIME]:
+                kind = EV_LIFTOFF
+        if kind != EV_NONE:
+            ev[E_KIND] = kind
+            ev[E_TIME] = t
+            ev[E_VALUE] = value
+            ev[E_NVALID] = k + 1
+            return
+        if k == nout - 1:
+            break
+        ns = nsub
+        if ns <= 0:
+            ns = auto_substeps(dt, x, model, p, limits)
+        h = dt / ns
+        for jsub in range(ns):
+            ts = t + jsub * h
+            if jsub > 0:
+                hint = _stage_inputs(ts, tt, tab, hint, cout, s)
+                _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+            hint = _stage_inputs(ts + 0.5 * h, tt, tab, hint, cout, s)
+            for c in range(nx):
+                xt[c] = x[c] + 0.5 * h * k1[c]
+            _rhs(model, xt, s, p, tire, tc, lin, k2, aux)
+            for c in range(nx):
+                xt[c] = x[c] + 0.5 * h * k2[c]
+            _rhs(model, xt, s, p, tire, tc, lin, k3, aux)
+            hint = _stage_inputs(ts + h, tt, tab, hint, cout, s)
+            for c in range(nx):
+                xt[c] = x[c] + h * k3[c]
+            _rhs(model, xt, s, p, tire, tc, lin, k4, aux)
+            for c in range(nx):
+                x[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
+
+
+@njit(cache=True, parallel=True)
+def run_batch(model, tire, ctrl, X0, P, tc, lin, tt, tab, dt, nsub, nout, CP, limits,
+              OUT, XOUT, EV):
+    """Run every row of X0 (nb, nx) with parameters P (nb, N_PARAM) and controller parameters
+    CP (nb, N_CPARAM) in parallel; outputs OUT (nb, nout, N_SIG), XOUT (nb, nout, nx),
+    EV (nb, N_EVENT)."""
+    for b in prange(X0.shape[0]):
+        run_single(model, tire, ctrl, X0[b], P[b], tc, lin, tt, tab, dt, nsub, nout, CP[b],
+                   limits, OUT[b], XOUT[b], EV[b])
+
+
+@njit(cache=True)
+def rhs_eval(model, tire, x, s, p, tc, lin):
+    """Derivative and auxiliary outputs at one state, for equilibrium solving and solve_ivp."""
+    dx = np.empty(x.size)
+    aux = np.zeros(N_AUX)
+    _rhs(model, x, s, p, tire, tc, lin, dx, aux)
+    return dx, aux

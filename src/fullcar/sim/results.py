@@ -1,0 +1,134 @@
+"""Simulation results: named signals with units, events, metadata and export."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import signals as S
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that stopped a run: ``kind`` (nan, roll_limit, pitch_limit, wheel_liftoff),
+    ``time`` (s) and ``values`` (what was exceeded, SI)."""
+
+    time: float
+    kind: str
+    values: dict = field(default_factory=dict)
+
+    def __str__(self) -> str:
+        vals = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                         for k, v in self.values.items())
+        return f"t = {self.time:.3f} s: {self.kind} ({vals})"
+
+
+class SimResult:
+    """Time histories of one run.
+
+    ``res["yaw_rate"]`` returns a signal (SI units, see ``res.units``); ``res.time`` the sample
+    times (s); ``res.signals`` the dict of all signals; ``res.states`` the raw state history
+    (n, nx) with ``res.state_names``; ``res.events`` a list of :class:`Event`; ``res.meta`` the
+    vehicle, maneuver, model, tire, control and version.
+    """
+
+    def __init__(self, signals: dict[str, np.ndarray], states: np.ndarray,
+                 state_names: list[str], events: list[Event], meta: dict):
+        self.signals = signals
+        self.states = states
+        self.state_names = list(state_names)
+        self.events = events
+        self.meta = meta
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times, s, shape (n,)."""
+        return self.signals["time"]
+
+    @property
+    def units(self) -> dict[str, str]:
+        """Unit of every signal."""
+        return {n: S.UNITS[n] for n in self.signals}
+
+    @property
+    def ok(self) -> bool:
+        """True when no event stopped the run."""
+        return not self.events
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.signals[name]
+        except KeyError:
+            raise KeyError(f"no signal '{name}'; available: {', '.join(self.signals)}") from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.signals
+
+    def __repr__(self) -> str:
+        m = self.meta
+        ev = f", events={[str(e) for e in self.events]}" if self.events else ""
+        return (f"SimResult(model={m.get('model')}, tire={m.get('tire')}, control="
+                f"{m.get('control')}, n={self.time.size}, t_end={self.time[-1]:.3f} s{ev})")
+
+    def corners(self, name: str) -> np.ndarray:
+        """A per-corner signal as an (n, 4) array in fl, fr, rl, rr order."""
+        return np.column_stack([self[f"{name}_{c}"] for c in S.CORNERS])
+
+    def to_pandas(self):
+        """Signals as a pandas DataFrame indexed by time (requires pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.signals).set_index("time")
+
+    def to_csv(self, path, *, overwrite: bool = False) -> Path:
+        """Write all signals as CSV with a ``name [unit]`` header."""
+        p = _target(path, overwrite)
+        names = list(self.signals)
+        data = np.column_stack([self.signals[n] for n in names])
+        header = ",".join(f"{n} [{S.UNITS[n]}]" for n in names)
+        np.savetxt(p, data, delimiter=",", header=header, comments="", fmt="%.10g")
+        return p
+
+    def to_mat(self, path, *, overwrite: bool = False) -> Path:
+        """Write all signals, units and metadata as a MATLAB .mat file."""
+        from scipy.io import savemat
+
+        p = _target(path, overwrite)
+        savemat(p, {"signals": self.signals, "units": self.units,
+                    "meta": json.dumps(self.meta, default=str)})
+        return p
+
+    def plot(self, names=None, *, ax=None):
+        """Plot signals over time (see :func:`fullcar.plotting.plot_signals`)."""
+        from ..plotting import plot_signals
+
+        return plot_signals(self, names, ax=ax)
+
+    def summary(self) -> dict:
+        """Small JSON-able summary: final speed, peaks, events."""
+        out = {"t_end_s": float(self.time[-1]), "events": [str(e) for e in self.events]}
+        for n in ("speed", "yaw_rate", "beta", "ay", "roll", "pitch"):
+            if n in self.signals:
+                a = self.signals[n]
+                out[f"{n}_final"] = float(a[-1])
+                out[f"{n}_peak_abs"] = float(np.nanmax(np.abs(a)))
+        return out
+
+
+def _target(path, overwrite: bool) -> Path:
+    p = Path(path)
+    if p.exists() and not overwrite:
+        raise FileExistsError(f"{p} exists; pass overwrite=True to replace it")
+    p.parent.mkdir(parents=True, exist_ok=True)
+    return p
+
+
+class BatchResult(list):
+    """A list of :class:`SimResult`, one per run of a batch, in input order."""
+
+    def ok(self) -> np.ndarray:
+        """Boolean array: which runs finished without an event."""
+        return np.array([r.ok for r in self])

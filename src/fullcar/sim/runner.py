@@ -1,0 +1,261 @@
+"""``fullcar.simulate``: the single entry point for one run or a batch.
+
+Python here configures and validates; all arithmetic runs in the compiled kernels of
+:mod:`fullcar.sim.kernel`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import __version__
+from ..control import resolve_control
+from ..maneuvers import Maneuver
+from ..models.equilibrium import initial_state
+from ..models.layout import (
+    N_STATE_7H,
+    N_STATE_7V,
+    N_STATE_14,
+    STATE_NAMES_7H,
+    STATE_NAMES_7V,
+    STATE_NAMES_14,
+    pack_vehicle,
+)
+from ..models.vertical7 import pack_linear
+from ..params import Vehicle
+from ..tires import TIRE_MODELS, Pacejka89
+from . import kernel as KN
+from . import signals as S
+from .results import BatchResult, Event, SimResult
+
+MODELS = {"14dof": KN.MODEL_14, "7dof-h": KN.MODEL_7H, "7dof-v": KN.MODEL_7V}
+"""Plant names and kernel codes."""
+
+MODEL_DOCS = {
+    "14dof": "14-DOF nonlinear full vehicle (section 2.3, Appendix A)",
+    "7dof-h": "7-DOF nonlinear horizontal model: u, v, yaw rate, wheel spins (section 2.1)",
+    "7dof-v": "7-DOF linear vertical model: heave, roll, pitch, wheel hop (section 2.2, App. C)",
+}
+_NX = {"14dof": N_STATE_14, "7dof-h": N_STATE_7H, "7dof-v": N_STATE_7V}
+_STATE_NAMES = {"14dof": STATE_NAMES_14, "7dof-h": STATE_NAMES_7H, "7dof-v": STATE_NAMES_7V}
+
+MAX_DT = 0.05
+STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Validity limits that stop a run with an event (SI): roll and pitch magnitude (rad) and how
+    long a wheel may stay off the ground (s)."""
+
+    roll: float = math.radians(25.0)
+    pitch: float = math.radians(15.0)
+    liftoff_time: float = 0.5
+
+
+def _choice(name: str, value, valid) -> None:
+    if value not in valid:
+        raise ValueError(f"unknown {name} '{value}'; valid: {', '.join(map(str, valid))}")
+
+
+def _tire_stiffness_coef(vehicle: Vehicle, tire: str, tire_model: Pacejka89) -> float:
+    """C_max r_o^2 / J_w, m/s^2: the wheel-spin stiffness times speed, at twice the largest static
+    load (room for load transfer)."""
+    fz = 2.0 * float(vehicle.static_wheel_loads.max())
+    if tire == "linear":
+        c = 2.0 * float(vehicle.longitudinal_stiffnesses.max())
+    else:
+        c = tire_model.slip_stiffness(fz)
+    return c * vehicle.tire_radius**2 / vehicle.wheel_inertia
+
+
+def _vertical_rate(vehicle: Vehicle) -> float:
+    ks = vehicle.springs + vehicle.tire_stiffnesses
+    mu = vehicle.unsprung_masses
+    return float(np.max(np.sqrt(ks / mu) + vehicle.dampers / mu))
+
+
+def max_stable_step(vehicle: Vehicle, *, model: str = "14dof", tire: str = "pacejka",
+                    speed: float = 20.0, slip_speed: float = 2.0) -> float:
+    """Largest RK4 step (s) that keeps the wheel-spin and wheel-hop modes stable at ``speed``
+    (m/s), from |h lambda| <= 2.5 with lambda = C_max r_o^2 / (J_w max(speed, v_low)) + hop."""
+    if model == "7dof-v":
+        return STABILITY_LIMIT / _vertical_rate(vehicle)
+    coef = _tire_stiffness_coef(vehicle, tire, Pacejka89())
+    lam = coef / max(speed, slip_speed) + (_vertical_rate(vehicle) if model == "14dof" else 0.0)
+    return STABILITY_LIMIT / lam
+
+
+def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str = "14dof",
+             tire: str = "pacejka", control=None, dt: float = 0.005, substeps: int | None = None,
+             duration: float | None = None, method: str = "rk4", initial=None,
+             limits: Limits | None = None, slip_speed: float = 2.0,
+             tire_model: Pacejka89 | None = None):
+    """Simulate ``vehicle`` through ``maneuver``.
+
+    Parameters (keyword-only after the first two)
+    ----------
+    vehicle : Vehicle or list of Vehicle
+        One vehicle, or a list (a parameter batch, run in parallel with the same maneuver).
+    maneuver : Maneuver
+        Inputs over time and initial speed (:mod:`fullcar.maneuvers`).
+    model : "14dof" | "7dof-h" | "7dof-v"
+    tire : "linear" | "pacejka" (pure slip) | "combined"
+    control : None | "none" | controller name | controller object (:mod:`fullcar.control`)
+    dt : float
+        Sample period, s: signals are logged and controllers sampled every ``dt`` (0, 0.05].
+    substeps : int, optional
+        RK4 steps per sample. Default: scheduled on the current speed from the wheel-spin
+        stability bound (:func:`max_stable_step`). A given count must respect that bound at the
+        initial speed, otherwise a ValueError says the allowed range.
+    duration : float, optional
+        Override the maneuver's duration, s.
+    method : "rk4" (compiled, default) or a :func:`scipy.integrate.solve_ivp` method name
+        ("RK45", "DOP853", "Radau", "LSODA") on the same compiled right-hand side, for
+        cross-checks (no controllers).
+    initial : dict or list of dict, optional
+        Initial ``speed`` (m/s), ``lateral_velocity`` (m/s), ``yaw_rate`` (rad/s) overriding the
+        maneuver's; a list makes a batch of initial states.
+    limits : Limits, optional
+        Roll, pitch and lift-off limits that stop a run with an event.
+    slip_speed : float
+        Low-speed slip regularisation v_low, m/s (docs/models.md), in (0, 10].
+    tire_model : Pacejka89, optional
+        Coefficients for the Pacejka tire (default: the classic 1987 set).
+
+    Returns
+    -------
+    SimResult for a single run, BatchResult (list of SimResult) for a batch.
+    """
+    from .integrators import METHODS, solve_ivp_run
+
+    _choice("model", model, MODELS)
+    _choice("tire", tire, TIRE_MODELS)
+    _choice("method", method, METHODS)
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) \
+            or not (0 < dt <= MAX_DT):
+        raise ValueError(f"dt = {dt!r} s is out of range; allowed (0, {MAX_DT}] s")
+    if not isinstance(maneuver, Maneuver):
+        raise TypeError(f"maneuver must be a fullcar Maneuver, got {type(maneuver).__name__}")
+    dur = maneuver.duration if duration is None else duration
+    if isinstance(dur, bool) or not isinstance(dur, (int, float)) or not math.isfinite(dur) \
+            or dur <= 0:
+        raise ValueError(f"duration = {dur!r} s is out of range; allowed (0, inf) s")
+    if not (0 < slip_speed <= 10):
+        raise ValueError(f"slip_speed = {slip_speed!r} m/s is out of range; allowed (0, 10] m/s")
+    limits = limits or Limits()
+    vehicles = vehicle if isinstance(vehicle, (list, tuple)) else [vehicle]
+    for v in vehicles:
+        if not isinstance(v, Vehicle):
+            raise TypeError(f"vehicle must be a fullcar Vehicle, got {type(v).__name__}")
+    inits = initial if isinstance(initial, (list, tuple)) else [initial or {}]
+    for ini in inits:
+        unknown = set(ini) - {"speed", "lateral_velocity", "yaw_rate"}
+        if unknown:
+            raise ValueError(f"unknown initial keys {sorted(unknown)}; valid: speed, "
+                             "lateral_velocity, yaw_rate")
+    nb = max(len(vehicles), len(inits))
+    if len(vehicles) not in (1, nb) or len(inits) not in (1, nb):
+        raise ValueError("vehicle and initial lists must have the same length (or length 1)")
+    batch = isinstance(vehicle, (list, tuple)) or isinstance(initial, (list, tuple))
+    vehicles = vehicles * (nb // len(vehicles))
+    inits = inits * (nb // len(inits))
+
+    tm = tire_model or Pacejka89()
+    tc = tm.coefficients
+    tcode = TIRE_MODELS[tire]
+    nout = int(round(dur / dt)) + 1
+    P = np.stack([pack_vehicle(v, slip_speed) for v in vehicles])
+    X0 = np.empty((nb, _NX[model]))
+    speeds = []
+    for b in range(nb):
+        ini = inits[b]
+        sp = float(ini.get("speed", maneuver.speed))
+        if not (math.isfinite(sp) and sp >= 0):
+            raise ValueError(f"initial speed = {sp!r} m/s must be >= 0")
+        speeds.append(sp)
+        X0[b] = initial_state(model, P[b], tcode, tc, speed=sp,
+                              lateral_velocity=float(ini.get("lateral_velocity",
+                                                             maneuver.lateral_velocity)),
+                              yaw_rate=float(ini.get("yaw_rate", maneuver.yaw_rate)))
+    lim = np.zeros(KN.N_LIMITS)
+    lim[KN.LIM_ROLL] = limits.roll
+    lim[KN.LIM_PITCH] = limits.pitch
+    lim[KN.LIM_LIFTOFF_TIME] = limits.liftoff_time
+    v0 = vehicles[0]
+    lim[KN.LIM_SPIN_COEF] = 0.0 if model == "7dof-v" else _tire_stiffness_coef(v0, tire, tm)
+    lim[KN.LIM_RATE0] = _vertical_rate(v0) if model != "7dof-h" else 0.0
+    lim[KN.LIM_STAB] = STABILITY_LIMIT
+    if substeps is None:
+        nsub = 0
+    else:
+        if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+            raise ValueError(f"substeps = {substeps!r} must be an integer >= 1")
+        nsub = substeps
+        h = dt / nsub
+        hmax = min(max_stable_step(v, model=model, tire=tire, speed=sp, slip_speed=slip_speed)
+                   for v, sp in zip(vehicles, speeds, strict=True))
+        if h > hmax:
+            raise ValueError(
+                f"dt / substeps = {h:g} s is too large for stability at the initial speed; "
+                f"allowed (0, {hmax:.3g}] s (raise substeps to >= {math.ceil(dt / hmax)} or "
+                "leave substeps=None for automatic sub-stepping)"
+            )
+    ctrl_code, CP, ctrl_meta = resolve_control(control, vehicles, model=model, dt=dt)
+    lin = pack_linear(v0) if model == "7dof-v" else np.zeros((1, 1))
+    if model == "7dof-v" and len({id(v) for v in vehicles}) > 1:
+        raise ValueError("a 7dof-v batch over several vehicles is not supported; run them apart")
+
+    meta = {
+        "vehicle": [v.name for v in vehicles] if batch else v0.name,
+        "maneuver": maneuver.name,
+        "model": model,
+        "tire": tire,
+        "control": ctrl_meta,
+        "dt": dt,
+        "substeps": "auto" if nsub == 0 else nsub,
+        "method": method,
+        "slip_speed": slip_speed,
+        "version": __version__,
+    }
+    if method != "rk4":
+        if ctrl_code != 0:
+            raise ValueError(f"method '{method}' runs the plant only; use method='rk4' with "
+                             "controllers")
+        results = [solve_ivp_run(MODELS[model], tcode, X0[b], P[b], tc, lin, maneuver, dt, nout,
+                                 method) for b in range(nb)]
+        out = np.stack([r[0] for r in results])
+        xout = np.stack([r[1] for r in results])
+        ev = np.zeros((nb, KN.N_EVENT))
+        ev[:, KN.E_NVALID] = nout
+    else:
+        out = np.empty((nb, nout, S.N_SIG))
+        xout = np.empty((nb, nout, _NX[model]))
+        ev = np.empty((nb, KN.N_EVENT))
+        KN.run_batch(MODELS[model], tcode, ctrl_code, X0, P, tc, lin, maneuver.time,
+                     maneuver.table, float(dt), nsub, nout, CP, lim, out, xout, ev)
+    res = BatchResult(_make_result(model, out[b], xout[b], ev[b], dict(meta, run=b),
+                                   vehicles[b].name) for b in range(nb))
+    return res if batch else res[0]
+
+
+def _make_result(model, out, xout, ev, meta, vname) -> SimResult:
+    n = int(ev[KN.E_NVALID])
+    names = S.MODEL_SIGNALS[model]
+    signals = {nm: out[:n, S.INDEX[nm]].copy() for nm in names}
+    events = []
+    kind = int(ev[KN.E_KIND])
+    if kind != KN.EV_NONE:
+        vals: dict = {}
+        if kind == KN.EV_NAN:
+            vals["state"] = _STATE_NAMES[model][int(ev[KN.E_VALUE])]
+        elif kind in (KN.EV_ROLL, KN.EV_PITCH):
+            vals["angle_deg"] = math.degrees(ev[KN.E_VALUE])
+        elif kind == KN.EV_LIFTOFF:
+            vals["corner"] = S.CORNERS[int(ev[KN.E_VALUE])]
+        events.append(Event(float(ev[KN.E_TIME]), KN.EVENT_KINDS[kind], vals))
+    meta["vehicle"] = vname
+    return SimResult(signals, xout[:n].copy(), _STATE_NAMES[model], events, meta)
