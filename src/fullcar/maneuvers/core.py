@@ -20,7 +20,6 @@ from ..models.layout import (
     CORNERS,
     IN_MU,
     IN_MX,
-    IN_MY,
     IN_ROAD,
     IN_STEER,
     IN_TORQUE,
@@ -182,7 +181,7 @@ def _breakpoints(duration: float, *points: float) -> np.ndarray:
 
 
 def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
-    """No inputs: coast straight ahead from ``speed_kph``."""
+    """No inputs: coast straight ahead from ``speed_kph`` (km/h) for ``duration`` (s)."""
     t = _breakpoints(duration)
     return Maneuver("straight", float(duration), _speed(speed_kph), t, _empty(t),
                     description=f"coast straight at {speed_kph:g} km/h")
@@ -190,8 +189,8 @@ def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
 
 def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float = 0.5,
                duration: float = 8.0, rise_time: float = 0.1) -> Maneuver:
-    """Steer step of ``steer_deg`` (road wheel) at ``t_start`` s, reached linearly in
-    ``rise_time`` s, held to the end."""
+    """Steer step of ``steer_deg`` (road-wheel angle, deg) at ``t_start`` s, reached linearly
+    in ``rise_time`` s and held until ``duration`` s, from ``speed_kph`` (km/h)."""
     _check_positive("rise_time", rise_time, "s")
     t = _breakpoints(duration, t_start, t_start + rise_time)
     tab = _empty(t)
@@ -202,8 +201,9 @@ def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float =
 
 def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float = 0.5,
                duration: float = 10.0, max_deg: float = 10.0) -> Maneuver:
-    """Steer ramp at ``rate_deg_s`` from ``t_start`` up to ``max_deg``, then held (quasi-steady
-    cornering, ISO 4138 style)."""
+    """Steer ramp at ``rate_deg_s`` (deg/s) from ``t_start`` (s) up to ``max_deg`` (deg), then
+    held until ``duration`` (s), from ``speed_kph`` (km/h): quasi-steady cornering (ISO 4138
+    style)."""
     t_end = t_start + abs(max_deg / rate_deg_s)
     t = _breakpoints(duration, t_start, t_end)
     tab = _empty(t)
@@ -213,9 +213,11 @@ def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float 
 
 
 def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz: float = 0.5,
-               t_start: float = 0.5, duration: float = 8.0, cycles: float | None = None) -> Maneuver:
-    """Sinusoidal steer of ``amplitude_deg`` at ``frequency_hz`` from ``t_start``; ``cycles``
-    limits it to that many periods (then zero)."""
+               t_start: float = 0.5, duration: float = 8.0,
+               cycles: float | None = None) -> Maneuver:
+    """Sinusoidal steer of ``amplitude_deg`` (deg) at ``frequency_hz`` (Hz) from ``t_start``
+    (s) until ``duration`` (s), from ``speed_kph`` (km/h); ``cycles`` limits it to that many
+    periods (then zero)."""
     _check_positive("frequency_hz", frequency_hz, "Hz")
     t = _grid(duration)
     ph = 2 * math.pi * frequency_hz * (t - t_start)
@@ -230,24 +232,25 @@ def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz
 
 def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: float = 2.5,
                 t_start: float = 0.5, duration: float = 6.0) -> Maneuver:
-    """Single lane change: one full sine period of steer (left, then right)."""
+    """Single lane change: one sine ``period`` (s) of steer, ``amplitude_deg`` (deg) left then
+    right, from ``t_start`` (s), at ``speed_kph`` (km/h), lasting ``duration`` (s)."""
     m = sine_steer(speed_kph, amplitude_deg, 1.0 / period, t_start, duration, cycles=1)
     return replace(m, name="lane-change", description=f"single lane change, {amplitude_deg:g} deg")
 
 
 def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 4.0,
            t_start: float = 0.5, duration: float = 8.0) -> Maneuver:
-    """S-turn of thesis Fig. 17: one steer period, left then right, of ``amplitude_deg`` road
-    wheel angle over ``period`` s (the thesis only draws it; docs/maneuvers.md records the
-    choice)."""
+    """S-turn of thesis Fig. 17: one steer ``period`` (s), left then right, of
+    ``amplitude_deg`` (deg, road wheel) from ``t_start`` (s), at ``speed_kph`` (km/h), lasting
+    ``duration`` (s). The thesis only draws it; docs/maneuvers.md records the choice."""
     m = sine_steer(speed_kph, amplitude_deg, 1.0 / period, t_start, duration, cycles=1)
     return replace(m, name="s-turn", description=f"S-turn, {amplitude_deg:g} deg, {period:g} s")
 
 
 def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float = 0.5,
                  ramp_time: float = 1.0, duration: float = 6.0) -> Maneuver:
-    """Steady curve of thesis Fig. 26: steer ramps to ``steer_deg`` over ``ramp_time`` s from
-    ``t_start`` and is held."""
+    """Steady curve of thesis Fig. 26: steer ramps to ``steer_deg`` (deg) over ``ramp_time``
+    (s) from ``t_start`` (s) and is held until ``duration`` (s), at ``speed_kph`` (km/h)."""
     m = step_steer(speed_kph, steer_deg, t_start, duration, rise_time=ramp_time)
     return replace(m, name="steady-curve",
                    description=f"steady curve, {steer_deg:g} deg at {speed_kph:g} km/h")
@@ -255,8 +258,9 @@ def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float
 
 def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
               t_start: float = 1.0, length_s: float = 0.1) -> Maneuver:
-    """Add a triangular road bump of ``height`` m lasting ``length_s`` s under the given corners
-    (rear corners meet it when the front ones do; use separate calls to delay them)."""
+    """Copy of ``maneuver`` with a triangular road bump of ``height`` (m) from ``t_start`` (s)
+    lasting ``length_s`` (s) under the given ``corners`` (names from fl, fr, rl, rr; call again
+    with a later t_start for the rear wheels)."""
     idx = [_corner_index(c) for c in corners]
     t = np.union1d(maneuver.time, [t_start, t_start + length_s / 2, t_start + length_s])
     t = t[t <= max(maneuver.time[-1], t_start + length_s)]
@@ -269,7 +273,8 @@ def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
 
 
 def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0.3) -> Maneuver:
-    """Set the friction multiplier of the left and right wheels (split-mu surface)."""
+    """Copy of ``maneuver`` on a split-friction surface: multipliers ``mu_left`` and
+    ``mu_right`` for the left and right wheels."""
     tab = maneuver.table.copy()
     tab[:, IN_MU + 0] = mu_left
     tab[:, IN_MU + 2] = mu_left
@@ -287,8 +292,10 @@ def _corner_index(c: str) -> int:
 def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
                speed_kph: float = 60.0, duration: float | None = None,
                name: str = "table") -> Maneuver:
-    """Maneuver from arrays: ``time_s`` (n,) strictly increasing; ``steer_deg`` (n,) road-wheel
-    steer; ``torque_nm``, ``road_m``, ``mu`` of shape (n, 4) in fl, fr, rl, rr order."""
+    """Maneuver from arrays: ``time_s`` (n,) strictly increasing, s; ``steer_deg`` (n,)
+    road-wheel steer, deg; ``torque_nm`` (drive +, brake -), ``road_m`` (road height) and ``mu``
+    (friction multiplier) of shape (n, 4) in fl, fr, rl, rr order; initial ``speed_kph``
+    (km/h); ``duration`` (s, default the last time); ``name``."""
     t = np.asarray(time_s, dtype=float)
     if t.ndim != 1 or t.size < 2:
         raise ManeuverError("time_s must be a 1-D array with at least 2 samples")
@@ -324,8 +331,9 @@ CSV_COLUMNS = (["time_s", "steer_deg"] + [f"torque_{c}_nm" for c in CORNERS]
 
 
 def from_csv(path, *, speed_kph: float = 60.0, duration: float | None = None) -> Maneuver:
-    """Maneuver from a CSV file with a header. Required column ``time_s``; optional
-    ``steer_deg``, ``torque_<corner>_nm``, ``road_<corner>_m``, ``mu_<corner>``."""
+    """Maneuver from the CSV file at ``path`` with a header. Required column ``time_s``;
+    optional ``steer_deg``, ``torque_<corner>_nm``, ``road_<corner>_m``, ``mu_<corner>``.
+    Initial ``speed_kph`` (km/h); ``duration`` (s, default the last time)."""
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"maneuver file not found: {p}")

@@ -25,12 +25,12 @@ from .layout import (
     PITCH_RATE,
     ROLL_RATE,
     S_MU,
-    U,
-    V,
     WU,
     XS,
     XT,
     YAW_RATE,
+    U,
+    V,
 )
 from .layout import W as W_
 

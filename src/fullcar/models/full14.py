@@ -76,14 +76,14 @@ from .layout import (
     S_ROADV,
     S_STEER,
     S_TORQUE,
-    U,
-    V,
-    W,
     WU,
     XS,
     XT,
     YAW,
     YAW_RATE,
+    U,
+    V,
+    W,
 )
 
 

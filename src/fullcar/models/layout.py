@@ -55,7 +55,7 @@ STATE_NAMES_7V = (
     + [f"wu_{c}" for c in CORNERS]
 )
 
-# maneuver input table columns -----------------------------------------------------------------------
+# maneuver input table columns ---------------------------------------------------------------
 IN_STEER = 0  # front road-wheel steer angle, rad
 IN_TORQUE = 1  # 4 entries, wheel torque, N m (drive +, brake -)
 IN_ROAD = 5  # 4 entries, road height under each wheel, m
@@ -71,7 +71,7 @@ INPUT_NAMES = (
     + ["roll_moment", "pitch_moment"]
 )
 
-# stage input vector seen by a right-hand side ---------------------------------------------------------
+# stage input vector seen by a right-hand side -------------------------------------------------
 S_STEER = 0
 S_TORQUE = 1  # 4
 S_FACT = 5  # 4, active suspension force, N (pushes body up, wheel down)

@@ -58,7 +58,8 @@ def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     m = vehicle.sprung_mass
     jx, jy = vehicle.roll_inertia, vehicle.pitch_inertia
-    k, bd, kt, mu = vehicle.springs, vehicle.dampers, vehicle.tire_stiffnesses, vehicle.unsprung_masses
+    k, bd = vehicle.springs, vehicle.dampers
+    kt, mu = vehicle.tire_stiffnesses, vehicle.unsprung_masses
     xi, yi = vehicle.corner_x, vehicle.corner_y
     n = N_STATE_7V
     A = np.zeros((n, n))

@@ -51,8 +51,8 @@ def param(
 
 def range_text(meta: dict) -> str:
     """Human-readable allowed range, e.g. ``(0, inf)`` or ``[0, 1]``."""
-    lb = "(" if meta["lo_open"] else "["
-    rb = ")" if meta["hi_open"] else "]"
+    lb = "(" if meta["lo_open"] or math.isinf(meta["lo"]) else "["
+    rb = ")" if meta["hi_open"] or math.isinf(meta["hi"]) else "]"
     return f"{lb}{meta['lo']:g}, {meta['hi']:g}{rb}"
 
 

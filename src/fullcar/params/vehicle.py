@@ -259,7 +259,7 @@ class Vehicle:
 
     @property
     def composite_cg_x(self) -> float:
-        """Longitudinal position of the c.g. of sprung plus unsprung masses from the sprung c.g., m."""
+        """x of the c.g. of sprung plus unsprung masses, from the sprung c.g., m."""
         return float((self.unsprung_masses * self.corner_x).sum() / self.total_mass)
 
     @property

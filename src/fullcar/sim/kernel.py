@@ -9,8 +9,17 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..control.kernels import N_COUT, N_CSTATE, O_FACT, O_PITCH_REF, O_ROLL_REF, O_SURFACE
-from ..control.kernels import O_TORQUE, O_YAW_RATE_REF, control_step
+from ..control.kernels import (
+    N_COUT,
+    N_CSTATE,
+    O_FACT,
+    O_PITCH_REF,
+    O_ROLL_REF,
+    O_SURFACE,
+    O_TORQUE,
+    O_YAW_RATE_REF,
+    control_step,
+)
 from ..models.full14 import rhs14
 from ..models.horizontal7 import rhs7h
 from ..models.layout import (
@@ -64,14 +73,14 @@ from ..models.layout import (
     S_ROADV,
     S_STEER,
     S_TORQUE,
-    U,
-    V,
-    W,
     WU,
     XS,
     XT,
     YAW,
     YAW_RATE,
+    U,
+    V,
+    W,
 )
 from ..models.vertical7 import rhs7v
 from .signals import (

@@ -1,0 +1,168 @@
+"""The ``fullcar`` command line: a thin layer over the Python API.
+
+Heavy modules (numba kernels, matplotlib) are imported inside the commands, so ``fullcar --help``
+and ``fullcar list`` compile nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+class CLIError(Exception):
+    """A user error: printed without a traceback, exit code 2."""
+
+
+def _prepare_out(out: str, force: bool) -> Path:
+    p = Path(out)
+    if p.exists() and any(p.iterdir()) and not force:
+        raise CLIError(f"output folder '{p}' is not empty; pass --force to overwrite its files")
+    p.mkdir(parents=True, exist_ok=True)
+    return p
+
+
+def _cmd_list(args) -> int:
+    from .control import CONTROLLERS
+    from .maneuvers import NAMES
+    from .params import PRESETS
+    from .sim.integrators import METHODS
+    from .sim.runner import MODEL_DOCS
+    from .tires import TIRE_MODELS
+
+    print("vehicles:   " + ", ".join(PRESETS) + "  (or a .toml file)")
+    print("maneuvers:  " + ", ".join(NAMES) + ", step, ramp, sine, lane-change, straight")
+    print("models:")
+    for k, v in MODEL_DOCS.items():
+        print(f"  {k:8s} {v}")
+    print("tires:      " + ", ".join(TIRE_MODELS))
+    print("controllers:")
+    for k, v in CONTROLLERS.items():
+        print(f"  {k:8s} {v}")
+    print("methods:    " + ", ".join(METHODS))
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from .plotting import tire_figures
+
+    out = _prepare_out(args.out, args.force)
+    if args.what == "tires":
+        for p in tire_figures(out, overwrite=args.force):
+            print(f"wrote {p}")
+    return 0
+
+
+_GENERIC = ("step", "ramp", "sine", "lane-change", "straight")
+
+
+def _build_maneuver(args):
+    from . import maneuvers as M
+
+    name = args.maneuver
+    kw = {}
+    if args.speed_kph is not None:
+        kw["speed_kph"] = args.speed_kph
+    if name in M.NAMES:
+        m = M.get(name)
+        if args.speed_kph is not None:
+            m = m.with_initial(speed_kph=args.speed_kph)
+        if args.steer_deg is not None:
+            raise CLIError(f"--steer-deg applies to the generic maneuvers ({', '.join(_GENERIC)})")
+        return m
+    if name.endswith(".csv"):
+        return M.from_csv(name, **kw)
+    if args.steer_deg is not None:
+        key = "amplitude_deg" if name in ("sine", "lane-change") else (
+            "max_deg" if name == "ramp" else "steer_deg")
+        kw[key] = args.steer_deg
+    builders = {"step": M.step_steer, "ramp": M.ramp_steer, "sine": M.sine_steer,
+                "lane-change": M.lane_change, "straight": M.straight}
+    if name not in builders:
+        raise CLIError(f"unknown maneuver '{name}'; valid: {', '.join(M.NAMES + _GENERIC)} or a "
+                       ".csv file")
+    if name == "straight":
+        kw.pop("steer_deg", None)
+    return builders[name](**kw)
+
+
+def _cmd_run(args) -> int:
+    import numpy as np
+
+    from . import simulate, vehicle
+    from .plotting import plot_signals
+
+    m = _build_maneuver(args)
+    vname = args.vehicle or m.vehicle or "neutral"
+    try:
+        car = vehicle(vname)
+    except ValueError as e:
+        raise CLIError(str(e)) from None
+    out = _prepare_out(args.out, args.force)
+    res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt,
+                   duration=args.duration)
+    stem = f"{m.name}_{args.model}_{args.tire}_{args.control or 'none'}"
+    res.to_csv(out / f"{stem}.csv", overwrite=args.force)
+    names = [n for n in ("speed", "yaw_rate", "beta", "ay", "roll", "steer") if n in res]
+    if "yaw_rate" not in res:
+        names = ["roll", "pitch", "w", "fz_fl"]
+    fig = plot_signals(res, names)
+    fig.suptitle(f"{m.description} - {args.model}, {args.tire}, control {args.control or 'none'}")
+    fig.savefig(out / f"{stem}.png", dpi=100)
+    summary = {"vehicle": car.name, "maneuver": m.name, **res.meta, **res.summary()}
+    (out / f"{stem}.json").write_text(json.dumps(summary, indent=2, default=float))
+    print(f"wrote {out / stem}.csv, .png, .json")
+    for k in ("speed_final", "yaw_rate_peak_abs", "beta_peak_abs"):
+        if k in summary:
+            print(f"  {k}: {summary[k]:.4g}")
+    if res.events:
+        for e in res.events:
+            print(f"run stopped: {e}", file=sys.stderr)
+        return 3
+    _ = np
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="fullcar", description="14-DOF vehicle dynamics with "
+                                "integrated ESC and attitude motion control")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("list", help="show vehicles, maneuvers, models, tires and controllers")
+    s.set_defaults(func=_cmd_list)
+
+    s = sub.add_parser("plot", help="draw model figures")
+    s.add_argument("what", choices=["tires"])
+    s.add_argument("--out", required=True, help="output folder")
+    s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.set_defaults(func=_cmd_plot)
+
+    s = sub.add_parser("run", help="simulate one maneuver; writes CSV, PNG and JSON summary")
+    s.add_argument("--vehicle", help="preset name or .toml file (default: the maneuver's preset)")
+    s.add_argument("--maneuver", required=True, help="named maneuver, generic kind or .csv file")
+    s.add_argument("--speed-kph", type=float)
+    s.add_argument("--steer-deg", type=float, help="road-wheel steer for generic maneuvers")
+    s.add_argument("--model", default="14dof", choices=["14dof", "7dof-h", "7dof-v"])
+    s.add_argument("--tire", default="pacejka", choices=["linear", "pacejka", "combined"])
+    s.add_argument("--control", default=None, help="controller name (fullcar list)")
+    s.add_argument("--dt", type=float, default=0.005, help="sample period, s")
+    s.add_argument("--duration", type=float, help="override duration, s")
+    s.add_argument("--out", required=True, help="output folder")
+    s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.set_defaults(func=_cmd_run)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (CLIError, ValueError, FileExistsError, FileNotFoundError) as e:
+        print(f"fullcar: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

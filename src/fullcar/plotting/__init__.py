@@ -1,0 +1,145 @@
+"""Figures. The only fullcar module that imports matplotlib (Agg backend, files only)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+_DEG_SIGNALS = ("roll", "pitch", "yaw", "beta", "steer", "alpha", "roll_ref", "pitch_ref")
+_DEGS_SIGNALS = ("yaw_rate", "roll_rate", "pitch_rate", "yaw_rate_ref")
+
+
+def _display(name: str, values: np.ndarray, unit: str):
+    """Angles are shown in degrees (edge units), everything else in SI."""
+    base = name.rsplit("_", 1)[0] if name.endswith(("_fl", "_fr", "_rl", "_rr")) else name
+    if base in _DEGS_SIGNALS:
+        return np.degrees(values), "deg/s"
+    if base in _DEG_SIGNALS:
+        return np.degrees(values), "deg"
+    if base in ("u", "v", "speed") and name != "v":
+        return values * 3.6 if base == "speed" else values, "km/h" if base == "speed" else unit
+    return values, unit
+
+
+def plot_signals(res, names=None, *, ax=None, label=None):
+    """Plot signals of a :class:`fullcar.SimResult` over time; one axis per name unless ``ax``
+    is given. Returns the figure."""
+    names = list(names or ["speed", "yaw_rate", "beta", "ay", "roll", "steer"])
+    units = res.units
+    if ax is not None:
+        fig = ax.figure
+        axes = [ax] * len(names)
+    else:
+        fig, axs = plt.subplots(len(names), 1, figsize=(8, 1.9 * len(names)), sharex=True,
+                                squeeze=False)
+        axes = list(axs[:, 0])
+    for a, n in zip(axes, names, strict=True):
+        y, unit = _display(n, res[n], units[n])
+        a.plot(res.time, y, label=label or n)
+        a.set_ylabel(f"{n} [{unit}]")
+        a.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    return fig
+
+
+def compare(results: dict, names, *, title: str = "", refs: dict | None = None, path=None):
+    """One axis per signal name, one line per labelled result; ``refs`` maps a signal name to a
+    reference signal name drawn dashed (e.g. yaw_rate -> yaw_rate_ref). Saves to ``path``."""
+    fig, axs = plt.subplots(len(names), 1, figsize=(8, 2.4 * len(names)), sharex=True,
+                            squeeze=False)
+    for a, n in zip(axs[:, 0], names, strict=True):
+        for lab, r in results.items():
+            if n not in r:
+                continue
+            y, unit = _display(n, r[n], r.units[n])
+            (line,) = a.plot(r.time, y, label=lab)
+            if refs and n in refs and refs[n] in r:
+                yr, _ = _display(refs[n], r[refs[n]], r.units[refs[n]])
+                a.plot(r.time, yr, "--", color=line.get_color(), label=f"{lab} ref")
+        a.set_ylabel(f"{n} [{unit}]")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="best")
+    axs[-1, 0].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig
+
+
+def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bool = False):
+    """Thesis Figs. 9 and 10 (linear vs Pacejka, Fx over slip ratio and Fy over slip angle at
+    Fz = 2,000 and 8,000 N) and a combined-slip force envelope. Returns the written paths."""
+    from ..params import vehicle as get_vehicle
+    from ..tires import LinearTire, Pacejka89
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    car = vehicle or get_vehicle("neutral")
+    fzs = float(car.static_wheel_loads.mean())
+    lin = LinearTire(car.cornering_stiffness_front, car.longitudinal_stiffness_front, fzs)
+    pac = Pacejka89(mu=car.friction)
+    paths = []
+    kappa = np.linspace(-0.3, 0.3, 601)
+    alpha = np.radians(np.linspace(-15, 15, 601))
+
+    def save(fig, name):
+        p = out / name
+        if p.exists() and not overwrite:
+            raise FileExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        paths.append(p)
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for fz in loads:
+        (l1,) = ax.plot(kappa, pac.fx_pure(fz, kappa), label=f"Pacejka, Fz = {fz:,.0f} N")
+        ax.plot(kappa, lin.fx_pure(fz, kappa), "--", color=l1.get_color(),
+                label=f"linear, Fz = {fz:,.0f} N")
+    ax.set_xlabel("longitudinal slip ratio kappa [-]")
+    ax.set_ylabel("longitudinal force Fx [N]")
+    ax.set_ylim(-12000, 12000)
+    ax.set_title("Fig. 9: longitudinal force, linear vs Pacejka '89")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    save(fig, "fig09_tire_fx.png")
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for fz in loads:
+        (l1,) = ax.plot(np.degrees(alpha), pac.fy_pure(fz, alpha),
+                        label=f"Pacejka, Fz = {fz:,.0f} N")
+        ax.plot(np.degrees(alpha), lin.fy_pure(fz, alpha), "--", color=l1.get_color(),
+                label=f"linear, Fz = {fz:,.0f} N")
+    ax.set_xlabel("slip angle alpha [deg]")
+    ax.set_ylabel("lateral force Fy [N]")
+    ax.set_ylim(-12000, 12000)
+    ax.set_title("Fig. 10: lateral force, linear vs Pacejka '89")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    save(fig, "fig10_tire_fy.png")
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    fz = fzs
+    for a_deg in (1, 2, 4, 8, 12):
+        fx, fy = pac.forces(fz, kappa, math.radians(a_deg))
+        ax.plot(fy, fx, label=f"alpha = {a_deg} deg, kappa -0.3..0.3")
+    th = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(pac.peak_y(fz) * np.cos(th), pac.peak_x(fz) * np.sin(th), "k--",
+            label="friction ellipse (Dy, Dx)")
+    ax.set_xlabel("lateral force Fy [N]")
+    ax.set_ylabel("longitudinal force Fx [N]")
+    ax.set_title(f"Combined slip (eqs. 43-46), Fz = {fz:,.0f} N")
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    save(fig, "tire_combined_envelope.png")
+    return paths

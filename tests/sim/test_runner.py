@@ -1,0 +1,160 @@
+"""Runner: integrator accuracy, batches, results export and bad input."""
+
+import inspect
+import math
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar import maneuvers as M
+
+
+def test_rk4_fourth_order_convergence(neutral):
+    m = M.straight(speed_kph=80, duration=0.4)
+    ini = {"yaw_rate": 0.3, "lateral_velocity": 1.0}
+
+    def final(dt):
+        r = fullcar.simulate(neutral, m, tire="combined", dt=dt, substeps=1, initial=ini)
+        return r.states[-1]
+
+    ref = final(0.4 / 3200)
+    dts = np.array([0.4 / 200, 0.4 / 400, 0.4 / 800])
+    scale = np.maximum(np.abs(ref), 1e-3)
+    errs = np.array([np.max(np.abs(final(d) - ref) / scale) for d in dts])
+    slope = np.polyfit(np.log(dts), np.log(errs), 1)[0]
+    assert slope >= 3.7, (errs, slope)
+
+
+def test_rk4_matches_solve_ivp(neutral):
+    m = M.step_steer(speed_kph=80, steer_deg=4, t_start=0.2, duration=2.0, rise_time=0.2)
+    a = fullcar.simulate(neutral, m, dt=0.005)
+    b = fullcar.simulate(neutral, m, dt=0.005, method="RK45")
+    peak = np.abs(b["yaw_rate"]).max()
+    assert np.abs(a["yaw_rate"] - b["yaw_rate"]).max() < 0.01 * peak
+    assert b.meta["method"] == "RK45"
+
+
+def test_batch_equals_single_runs(neutral):
+    m = M.step_steer(speed_kph=60, steer_deg=1, duration=1.0)
+    inis = [{"yaw_rate": w} for w in (0.0, 0.2, -0.3)]
+    batch = fullcar.simulate(neutral, m, initial=inis)
+    assert isinstance(batch, fullcar.BatchResult) and len(batch) == 3
+    for ini, rb in zip(inis, batch, strict=True):
+        rs = fullcar.simulate(neutral, m, initial=ini)
+        assert np.array_equal(rs.states, rb.states)
+        assert np.array_equal(rs["fy_fl"], rb["fy_fl"])
+
+
+def test_result_interface(tmp_path, neutral):
+    r = fullcar.simulate(neutral, M.step_steer(duration=1.0))
+    assert r["yaw_rate"].shape == r.time.shape
+    assert r.units["yaw_rate"] == "rad/s" and r.units["fz_fl"] == "N"
+    for n in ("time x y u v w roll pitch yaw roll_rate pitch_rate yaw_rate speed beta ax ay "
+              "steer").split():
+        assert n in r.signals
+    for q in "omega fz fx fy alpha kappa susp_defl tire_defl torque f_act".split():
+        for c in ("fl", "fr", "rl", "rr"):
+            assert f"{q}_{c}" in r.signals
+    assert r.corners("fz").shape == (r.time.size, 4)
+    for k in ("vehicle", "maneuver", "model", "tire", "control", "version"):
+        assert k in r.meta
+    df = r.to_pandas()
+    assert list(df.columns)[:2] == ["x", "y"] and df.index.name == "time"
+    p = r.to_csv(tmp_path / "r.csv")
+    data = np.genfromtxt(p, delimiter=",", names=True)
+    assert data.shape[0] == r.time.size
+    with pytest.raises(FileExistsError):
+        r.to_csv(p)
+    from scipy.io import loadmat
+
+    mat = loadmat(r.to_mat(tmp_path / "r.mat"))
+    assert "signals" in mat
+    fig = r.plot(["yaw_rate", "roll"])
+    assert len(fig.axes) == 2
+    with pytest.raises(KeyError, match="available"):
+        r["nope"]
+
+
+def test_7dof_vertical_plant(neutral):
+    m = M.road_bump(M.straight(speed_kph=0, duration=2.0), corners=("fl", "fr"), height=0.03,
+                    t_start=0.2, length_s=0.1)
+    r = fullcar.simulate(neutral, m, model="7dof-v")
+    assert r.ok
+    assert r["tire_defl_fl"].max() > 0.005
+    assert abs(r["susp_defl_fl"][-1]) < 1e-3  # settles
+    assert "yaw_rate" not in r
+    rest = fullcar.simulate(neutral, M.straight(0, 1.0), model="7dof-v")
+    assert np.abs(rest.states).max() == 0.0
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"model": "9dof"}, r"unknown model '9dof'; valid: 14dof, 7dof-h, 7dof-v"),
+        ({"tire": "brush"}, r"unknown tire 'brush'; valid: linear, pacejka, combined"),
+        ({"control": "abs"}, r"unknown control 'abs'; valid:"),
+        ({"method": "euler"}, r"unknown method 'euler'"),
+        ({"dt": 0.0}, r"dt = 0.0 s is out of range"),
+        ({"dt": -1e-3}, r"dt = -0.001 s is out of range"),
+        ({"dt": 0.05, "substeps": 1}, r"too large for stability.*allowed \(0, "),
+        ({"duration": 0.0}, r"duration = 0.0 s is out of range"),
+        ({"substeps": 0}, r"substeps = 0 must be an integer >= 1"),
+        ({"initial": {"spin": 1}}, r"unknown initial keys"),
+        ({"initial": {"speed": -3.0}}, r"initial speed"),
+    ],
+)
+def test_bad_arguments(neutral, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        fullcar.simulate(neutral, M.step_steer(duration=0.5), **kwargs)
+
+
+def test_bad_maneuvers():
+    with pytest.raises(M.ManeuverError, match="strictly increasing"):
+        M.from_table([0, 1, 1, 2], [0, 1, 1, 0])
+    with pytest.raises(M.ManeuverError, match="NaN"):
+        M.from_table([0, 1, 2], [0, np.nan, 0])
+    with pytest.raises(M.ManeuverError, match="speed_kph = -10"):
+        M.step_steer(speed_kph=-10)
+    with pytest.raises(M.ManeuverError, match="duration"):
+        M.step_steer(duration=0)
+    with pytest.raises(M.ManeuverError, match="45"):
+        M.step_steer(steer_deg=60)
+    with pytest.raises(ValueError, match="unknown maneuver 'slalom'; valid: tire-small"):
+        M.get("slalom")
+
+
+def test_csv_maneuver(tmp_path, neutral):
+    p = tmp_path / "m.csv"
+    p.write_text("time_s,steer_deg,torque_rl_nm\n0,0,0\n0.5,1,0\n2,1,-100\n")
+    m = M.from_csv(p, speed_kph=50)
+    assert m.duration == 2.0 and m.table[1, 0] == pytest.approx(math.radians(1))
+    r = fullcar.simulate(neutral, m)
+    assert r["torque_cmd_rl"].shape == r.time.shape
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,steer\n0,0\n1,1\n")
+    with pytest.raises(M.ManeuverError, match="unknown columns"):
+        M.from_csv(bad)
+    bad.write_text("time_s,steer_deg\n0,0\n0,1\n")
+    with pytest.raises(M.ManeuverError, match="strictly increasing"):
+        M.from_csv(bad)
+
+
+def test_named_thesis_maneuvers():
+    for name in M.NAMES:
+        m = M.get(name)
+        assert m.vehicle in ("neutral", "oversteer") and m.duration > 0
+    assert M.get("s-turn").speed_kph == pytest.approx(50)
+    assert M.get("steady-curve").speed_kph == pytest.approx(80)
+
+
+def _params_documented(fn):
+    doc = inspect.getdoc(fn) or ""
+    return [n for n in inspect.signature(fn).parameters if n not in doc]
+
+
+@pytest.mark.parametrize("fn", [fullcar.simulate, M.step_steer, M.ramp_steer, M.sine_steer,
+                                M.s_turn, M.steady_curve, M.from_table, M.from_csv,
+                                M.road_bump, M.split_friction, M.lane_change])
+def test_no_undocumented_arguments(fn):
+    assert _params_documented(fn) == []

@@ -1,0 +1,77 @@
+"""Command line: tire figures, run, list, and output-folder safety."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from fullcar.cli import main
+
+
+def _is_png(p, min_bytes=10_000):
+    data = p.read_bytes()
+    return data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > min_bytes
+
+
+def test_plot_tires_writes_images(tmp_path):
+    out = tmp_path / "tires"
+    assert main(["plot", "tires", "--out", str(out)]) == 0
+    files = sorted(out.glob("*.png"))
+    assert {f.name for f in files} == {"fig09_tire_fx.png", "fig10_tire_fy.png",
+                                       "tire_combined_envelope.png"}
+    for f in files:
+        assert _is_png(f)
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(files[0])
+    assert img.shape[0] > 300 and img.std() > 0.05  # not a blank canvas
+
+
+def test_existing_output_needs_force(tmp_path, capsys):
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    assert main(["plot", "tires", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert (out / "keep.txt").read_text() == "mine"
+
+
+def test_run_writes_csv_png_json(tmp_path):
+    out = tmp_path / "run"
+    rc = main(["run", "--maneuver", "step", "--speed-kph", "60", "--steer-deg", "0.5",
+               "--duration", "2", "--out", str(out)])
+    assert rc == 0
+    stem = "step-steer_14dof_pacejka_none"
+    assert (out / f"{stem}.csv").stat().st_size > 10_000
+    assert _is_png(out / f"{stem}.png")
+    summary = json.loads((out / f"{stem}.json").read_text())
+    assert summary["model"] == "14dof" and summary["t_end_s"] == pytest.approx(2.0)
+
+
+def test_run_unknown_names(tmp_path, capsys):
+    assert main(["run", "--maneuver", "zigzag", "--out", str(tmp_path / "a")]) == 2
+    assert "valid:" in capsys.readouterr().err
+    assert main(["run", "--maneuver", "step", "--vehicle", "bus", "--out",
+                 str(tmp_path / "b")]) == 2
+    assert "oversteer" in capsys.readouterr().err
+
+
+def test_run_event_exit_code(tmp_path, capsys):
+    # 30 deg road-wheel steer at 120 km/h rolls the car past the 25 deg limit or lifts wheels
+    rc = main(["run", "--maneuver", "step", "--speed-kph", "120", "--steer-deg", "30",
+               "--tire", "linear", "--out", str(tmp_path / "c")])
+    assert rc == 3
+    assert "run stopped" in capsys.readouterr().err
+
+
+def test_help_and_list_do_not_compile():
+    code = ("from fullcar.cli import main; main(['list']); "
+            "import fullcar.sim.kernel as k, fullcar.tires.models as t; "
+            "print('CLEAN' if not (k.run_batch.signatures or k.run_single.signatures "
+            "or t._fx_loop.signatures) else 'COMPILED')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "14dof" in out.stdout and "CLEAN" in out.stdout
+    h = subprocess.run([sys.executable, "-m", "fullcar.cli", "--help"], capture_output=True,
+                       text=True, check=True)
+    assert "reproduce" in h.stdout or "run" in h.stdout
