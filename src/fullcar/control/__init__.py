@@ -4,20 +4,80 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kernels import CTRL_NONE, N_CPARAM
+from . import kernels as K
+from .esc import ESC, ESCGains
 
-CONTROLLERS = {"none": "no controller (passive vehicle)"}
+CONTROLLERS = {
+    "none": "no controller (passive vehicle)",
+    "esc": "sliding-mode ESC, variable-speed law, rear differential braking (eqs. 47-64)",
+    "esc-cv": "sliding-mode ESC, constant-speed law (eqs. 65-67)",
+    "esc-tv": "sliding-mode ESC with torque vectoring: brake one rear wheel, drive the other",
+}
 """Controller names accepted by :func:`fullcar.simulate` with a one-line description."""
 
+_ESC_NAMES = {"esc": "variable", "esc-cv": "constant", "esc-tv": "tv"}
 
-def resolve_control(control, vehicles, *, model: str, dt: float):
-    """Controller code, parameter array (nb, N_CPARAM) and a metadata string for ``control``."""
+
+def _controllers_for(control, vehicle):
+    """List of controller objects for a name, an object or a list of them."""
+    items = control if isinstance(control, (list, tuple)) else [control]
+    out = []
+    for c in items:
+        if isinstance(c, str):
+            for part in c.split("+"):
+                if part in _ESC_NAMES:
+                    out.append(ESC(vehicle, _ESC_NAMES[part]))
+                elif part == "amc":
+                    from .amc import AMC
+
+                    out.append(AMC(vehicle))
+                else:
+                    raise ValueError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
+        else:
+            out.append(c)
+    return out
+
+
+def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, **kw):
+    """Controller code, parameter array (nb, ncp) and a metadata string for ``control``."""
     nb = len(vehicles)
     if control is None or control == "none":
-        return CTRL_NONE, np.zeros((nb, N_CPARAM)), "none"
-    if isinstance(control, str):
-        raise ValueError(f"unknown control '{control}'; valid: {', '.join(CONTROLLERS)}")
-    raise TypeError(f"control must be a name or a fullcar controller, got {type(control).__name__}")
+        return K.CTRL_NONE, np.zeros((nb, 1)), "none"
+    rows = []
+    code = K.CTRL_NONE
+    names = []
+    for v in vehicles:
+        ctrls = _controllers_for(control, v)
+        block = np.zeros(K.N_CE)
+        extra = np.zeros(0)
+        code = K.CTRL_NONE
+        names = []
+        for c in ctrls:
+            if isinstance(c, ESC):
+                if code & K.CTRL_ESC:
+                    raise ValueError("only one ESC may be given")
+                if model == "7dof-v":
+                    raise ValueError("the ESC needs a horizontal plant (14dof or 7dof-h)")
+                code |= K.CTRL_ESC
+                block = c.params()
+                names.append(c.name)
+            elif type(c).__name__ == "AMC":
+                if code & K.CTRL_AMC:
+                    raise ValueError("only one AMC may be given")
+                if model == "7dof-h":
+                    raise ValueError("the AMC needs a vertical plant (14dof or 7dof-v)")
+                code |= K.CTRL_AMC
+                extra = c.params(dt=dt, maneuver=maneuver, model=model, **kw)
+                names.append("amc")
+            else:
+                raise TypeError(f"control must be a name or a fullcar controller, got "
+                                f"{type(c).__name__}")
+        rows.append(np.concatenate([block, extra]))
+    n = max(r.size for r in rows)
+    cp = np.zeros((nb, n))
+    for b, r in enumerate(rows):
+        cp[b, : r.size] = r
+    return code, cp, "+".join(names)
 
 
-__all__ = ["CONTROLLERS", "resolve_control"]
+__all__ = ["CONTROLLERS", "ESC", "ESCGains", "resolve_control"]

@@ -21,9 +21,9 @@ def _tire_large() -> Maneuver:
 
 
 def _s_turn() -> Maneuver:
-    m = s_turn(speed_kph=50.0, amplitude_deg=3.0, period=4.0, t_start=0.5, duration=8.0)
+    m = s_turn(speed_kph=50.0, amplitude_deg=5.0, period=4.0, t_start=0.5, duration=8.0)
     return replace(m, vehicle="oversteer",
-                   description="Fig. 17: S-turn at 50 km/h, 3 deg, one 4 s period, "
+                   description="Fig. 17: S-turn at 50 km/h, 5 deg, one 4 s period, "
                                "'over-steering' set")
 
 
