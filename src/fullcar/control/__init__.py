@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import kernels as K
+from .amc import AMC, AMCWeights
 from .esc import ESC, ESCGains
 
 CONTROLLERS = {
@@ -12,6 +13,8 @@ CONTROLLERS = {
     "esc": "sliding-mode ESC, variable-speed law, rear differential braking (eqs. 47-64)",
     "esc-cv": "sliding-mode ESC, constant-speed law (eqs. 65-67)",
     "esc-tv": "sliding-mode ESC with torque vectoring: brake one rear wheel, drive the other",
+    "amc": "LQ attitude motion control with 0.3 s deterministic preview (eqs. 68-80)",
+    "esc+amc": "ESC and AMC integrated in the same loop (section 3.3); also esc-tv+amc, ...",
 }
 """Controller names accepted by :func:`fullcar.simulate` with a one-line description."""
 
@@ -28,8 +31,6 @@ def _controllers_for(control, vehicle):
                 if part in _ESC_NAMES:
                     out.append(ESC(vehicle, _ESC_NAMES[part]))
                 elif part == "amc":
-                    from .amc import AMC
-
                     out.append(AMC(vehicle))
                 else:
                     raise ValueError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
@@ -38,20 +39,25 @@ def _controllers_for(control, vehicle):
     return out
 
 
-def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, **kw):
-    """Controller code, parameter array (nb, ncp) and a metadata string for ``control``."""
+def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, statics=None,
+                    tables=None):
+    """Controller code, parameter array (nb, ncp), metadata string and the AMC objects (one per
+    run, or None) for ``control``. ``statics[b]`` = (x_s, x_t) static compressions of run b;
+    ``tables[b]`` its deterministic preview table (None for the first pass)."""
     nb = len(vehicles)
     if control is None or control == "none":
-        return K.CTRL_NONE, np.zeros((nb, 1)), "none"
+        return K.CTRL_NONE, np.zeros((nb, 1)), "none", [None] * nb
     rows = []
     code = K.CTRL_NONE
-    names = []
-    for v in vehicles:
+    names: list[str] = []
+    amcs = []
+    for b, v in enumerate(vehicles):
         ctrls = _controllers_for(control, v)
         block = np.zeros(K.N_CE)
         extra = np.zeros(0)
         code = K.CTRL_NONE
         names = []
+        amc = None
         for c in ctrls:
             if isinstance(c, ESC):
                 if code & K.CTRL_ESC:
@@ -61,23 +67,27 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
                 code |= K.CTRL_ESC
                 block = c.params()
                 names.append(c.name)
-            elif type(c).__name__ == "AMC":
+            elif isinstance(c, AMC):
                 if code & K.CTRL_AMC:
                     raise ValueError("only one AMC may be given")
                 if model == "7dof-h":
                     raise ValueError("the AMC needs a vertical plant (14dof or 7dof-v)")
                 code |= K.CTRL_AMC
-                extra = c.params(dt=dt, maneuver=maneuver, model=model, **kw)
+                extra = c.params(dt=dt, model=model, maneuver=maneuver,
+                                 static=None if statics is None else statics[b],
+                                 table=None if tables is None else tables[b])
                 names.append("amc")
+                amc = c
             else:
                 raise TypeError(f"control must be a name or a fullcar controller, got "
                                 f"{type(c).__name__}")
         rows.append(np.concatenate([block, extra]))
+        amcs.append(amc)
     n = max(r.size for r in rows)
     cp = np.zeros((nb, n))
     for b, r in enumerate(rows):
         cp[b, : r.size] = r
-    return code, cp, "+".join(names)
+    return code, cp, "+".join(names), amcs
 
 
-__all__ = ["CONTROLLERS", "ESC", "ESCGains", "resolve_control"]
+__all__ = ["AMC", "CONTROLLERS", "ESC", "AMCWeights", "ESCGains", "resolve_control"]

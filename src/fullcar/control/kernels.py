@@ -10,10 +10,21 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
+from ..models.layout import S_ROADV
 from ..sim.signals import (
     G_FY,
+    G_MX,
+    G_MY,
+    G_PITCH,
+    G_PITCH_RATE,
+    G_ROLL,
+    G_ROLL_RATE,
+    G_SUSP,
+    G_W,
+    G_WU,
     G_OMEGA,
     G_STEER,
     G_TIRE,
@@ -236,8 +247,127 @@ def esc_step(t, dt, row, cp, cs, cout):
     cout[O_TORQUE + 3] = fade * t_rr
 
 
+
+
+# ---------------------------------------------------------------------------------------------
+# Attitude motion control (section 3.2)
+# ---------------------------------------------------------------------------------------------
+AMC_DETERMINISTIC = 0
+AMC_RATE = 1
+AMC_HOLD = 2
+
+CA_BASE = N_CE
+CA_MODE = CA_BASE + 0
+CA_NP = CA_BASE + 1  # preview steps
+CA_MGHR = CA_BASE + 2  # m g h_r, N m
+CA_MGHP = CA_BASE + 3  # m g h_p, N m
+CA_ROLL_LIM = CA_BASE + 4  # rad
+CA_PITCH_LIM = CA_BASE + 5  # rad
+CA_FMAX = CA_BASE + 6  # N
+CA_NTAB = CA_BASE + 7  # rows of the deterministic preview table
+CA_XS0 = CA_BASE + 8  # 4, static suspension compression subtracted (eq. 88), m
+CA_XT0 = CA_BASE + 12  # 4, static tire compression subtracted (eq. 89), m
+CA_K = CA_BASE + 16  # (4, 17) state feedback K1
+CA_KW = CA_K + 68  # (4, 6) disturbance feedback K3
+CA_F = CA_KW + 24  # (np, 4, 8) preview gains, then the (4, 8) tail gain, then the table
+N_Z = 8  # preview vector z = [road velocities (4), M_x, M_y, theta_d, phi_d]
+
+CSA_INIT = 32
+CSA_PREV = 33  # 8, previous z (rate mode)
+CSA_Z = 41  # 8, current z
+
+
 @njit(cache=True)
-def control_step(ctrl, t, dt, row, p, cp, cs, cout):
-    """Update the held controller outputs ``cout`` from the measured signal ``row`` at time t."""
+def amc_desired(mx, my, cp):
+    """Desired pitch and roll, eq. (80): asin(-M/(m g h)) with the argument clipped to [-1, 1],
+    then the angles clipped to the pitch and roll limits. Returns (theta_d, phi_d), rad."""
+    ar = -mx / cp[CA_MGHR]
+    ap = -my / cp[CA_MGHP]
+    ar = min(max(ar, -1.0), 1.0)
+    ap = min(max(ap, -1.0), 1.0)
+    phi = math.asin(ar)
+    th = math.asin(ap)
+    lim_r = cp[CA_ROLL_LIM]
+    lim_p = cp[CA_PITCH_LIM]
+    return min(max(th, -lim_p), lim_p), min(max(phi, -lim_r), lim_r)
+
+
+@njit(cache=True)
+def amc_step(k, row, s, cp, cs, cout):
+    """LQ tracking with preview (eqs. 73-76, derivation in docs/amc.md):
+    u = K1 x + K3 w + sum_j F_j z(k+1+j) + F_tail z(k+Np), clipped to the actuator limit.
+
+    x is the 17-state of eq. (13) measured from the plant, with the static suspension and tire
+    compressions removed (eqs. 88-89); w = [road velocities, M_x, M_y] (eq. 71).
+    """
+    npv = int(cp[CA_NP])
+    ntab = int(cp[CA_NTAB])
+    mode = int(cp[CA_MODE])
+    x = np.empty(17)
+    x[0] = row[G_W]
+    x[1] = row[G_PITCH]
+    x[2] = row[G_ROLL]
+    x[3] = row[G_PITCH_RATE]
+    x[4] = row[G_ROLL_RATE]
+    for i in range(4):
+        x[5 + i] = row[G_SUSP + i] - cp[CA_XS0 + i]
+        x[9 + i] = row[G_TIRE + i] - cp[CA_XT0 + i]
+        x[13 + i] = row[G_WU + i]
+    z = np.empty(N_Z)
+    for i in range(4):
+        z[i] = s[S_ROADV + i]
+    z[4] = row[G_MX]
+    z[5] = row[G_MY]
+    th_d, ph_d = amc_desired(z[4], z[5], cp)
+    z[6] = th_d
+    z[7] = ph_d
+    tab0 = CA_F + (npv + 1) * 4 * N_Z
+    if mode == AMC_DETERMINISTIC and ntab > 0:
+        kk = k if k < ntab else ntab - 1
+        th_d = cp[tab0 + kk * N_Z + 6]
+        ph_d = cp[tab0 + kk * N_Z + 7]
+        z[6] = th_d
+        z[7] = ph_d
+    if cs[CSA_INIT] == 0.0:
+        cs[CSA_INIT] = 1.0
+        for j in range(N_Z):
+            cs[CSA_PREV + j] = z[j]
+    rate = np.empty(N_Z)
+    for j in range(N_Z):
+        rate[j] = z[j] - cs[CSA_PREV + j]
+        cs[CSA_PREV + j] = z[j]
+    for i in range(4):
+        acc = 0.0
+        for j in range(17):
+            acc += cp[CA_K + i * 17 + j] * x[j]
+        for j in range(6):
+            acc += cp[CA_KW + i * 6 + j] * z[j]
+        for step in range(npv + 1):
+            # preview sample k + 1 + step (the tail gain uses sample k + npv)
+            ahead = step + 1 if step < npv else npv
+            base = CA_F + (step * 4 + i) * N_Z
+            for j in range(N_Z):
+                if mode == AMC_DETERMINISTIC and ntab > 0:
+                    kk = k + ahead
+                    if kk >= ntab:
+                        kk = ntab - 1
+                    zj = cp[tab0 + kk * N_Z + j]
+                elif mode == AMC_RATE:
+                    zj = z[j] + ahead * rate[j]
+                else:
+                    zj = z[j]
+                acc += cp[base + j] * zj
+        fmax = cp[CA_FMAX]
+        cout[O_FACT + i] = min(max(acc, -fmax), fmax)
+    cout[O_ROLL_REF] = ph_d
+    cout[O_PITCH_REF] = th_d
+
+
+@njit(cache=True)
+def control_step(ctrl, k, t, dt, row, s, p, cp, cs, cout):
+    """Update the held controller outputs ``cout`` at sample k (time t) from the measured signal
+    ``row`` and the stage inputs ``s``. ESC and AMC run side by side when both bits are set."""
     if ctrl & CTRL_ESC:
         esc_step(t, dt, row, cp, cs, cout)
+    if ctrl & CTRL_AMC:
+        amc_step(k, row, s, cp, cs, cout)

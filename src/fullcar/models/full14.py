@@ -197,12 +197,13 @@ def rhs14(x, s, p, tire, tc, dx, aux):
     dx[POS_X] = u * cps - v * sps
     dx[POS_Y] = u * sps + v * cps
 
-    ax_cg = u_dot + hp * cth * q_dot - hp * sth * qr * qr - r * vy_cg
-    ay_cg = v_dot - hr * cph * p_dot + hr * sph * pr * pr + r * vx_cg
     aux[A_AX] = u_dot - r * v
     aux[A_AY] = v_dot + r * u
-    aux[A_MX] = hr * cph * m * ay_cg
-    aux[A_MY] = -hp * cth * m * ax_cg
+    # disturbance moments of eq. (71): the sprung share of the tire forces acting at the roll and
+    # pitch centres (no feedback of the body's own roll/pitch acceleration)
+    share = m / p[P_MT]
+    aux[A_MX] = hr * share * sum_fyg
+    aux[A_MY] = -hp * share * sum_fxg
     aux[A_STEER] = delta
 
 

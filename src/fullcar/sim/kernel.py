@@ -322,7 +322,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
         _rhs(model, x, s, p, tire, tc, lin, k1, aux)
         if ctrl != 0:
             _fill_row(model, t, x, k1, aux, p, cout, row)
-            control_step(ctrl, t, dt, row, p, cp, cs, cout)
+            control_step(ctrl, k, t, dt, row, s, p, cp, cs, cout)
             hint = _stage_inputs(t, tt, tab, hint, cout, s)
             _rhs(model, x, s, p, tire, tc, lin, k1, aux)
         _fill_row(model, t, x, k1, aux, p, cout, row)

@@ -16,12 +16,15 @@ from ..control import resolve_control
 from ..maneuvers import Maneuver
 from ..models.equilibrium import initial_state
 from ..models.layout import (
+    IN_ROAD,
     N_STATE_7H,
     N_STATE_7V,
     N_STATE_14,
     STATE_NAMES_7H,
     STATE_NAMES_7V,
     STATE_NAMES_14,
+    XS,
+    XT,
     pack_vehicle,
 )
 from ..models.vertical7 import pack_linear
@@ -204,7 +207,12 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
                 f"allowed (0, {hmax:.3g}] s (raise substeps to >= {math.ceil(dt / hmax)} or "
                 "leave substeps=None for automatic sub-stepping)"
             )
-    ctrl_code, CP, ctrl_meta = resolve_control(control, vehicles, model=model, dt=dt)
+    if model == "14dof":
+        statics = [(X0[b, XS : XS + 4].copy(), X0[b, XT : XT + 4].copy()) for b in range(nb)]
+    else:
+        statics = None
+    ctrl_code, CP, ctrl_meta, amcs = resolve_control(control, vehicles, model=model, dt=dt,
+                                                     maneuver=maneuver, statics=statics)
     lin = pack_linear(v0) if model == "7dof-v" else np.zeros((1, 1))
     if model == "7dof-v" and len({id(v) for v in vehicles}) > 1:
         raise ValueError("a 7dof-v batch over several vehicles is not supported; run them apart")
@@ -235,11 +243,84 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         out = np.empty((nb, nout, S.N_SIG))
         xout = np.empty((nb, nout, _NX[model]))
         ev = np.empty((nb, KN.N_EVENT))
-        KN.run_batch(MODELS[model], tcode, ctrl_code, X0, P, tc, lin, maneuver.time,
-                     maneuver.table, float(dt), nsub, nout, CP, lim, out, xout, ev)
+
+        def run(cp):
+            KN.run_batch(MODELS[model], tcode, ctrl_code, X0, P, tc, lin, maneuver.time,
+                         maneuver.table, float(dt), nsub, nout, cp, lim, out, xout, ev)
+
+        run(CP)
+        iters = _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehicles,
+                                       model, statics)
+        if iters:
+            meta["preview_passes"] = iters
     res = BatchResult(_make_result(model, out[b], xout[b], ev[b], dict(meta, run=b),
                                    vehicles[b].name) for b in range(nb))
     return res if batch else res[0]
+
+
+def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout):
+    """Deterministic preview table (nout, 8) = [road velocities, M_x, M_y, theta_d, phi_d] from
+    the signals of the previous pass; rows after an early stop hold the last valid sample."""
+    t = np.arange(nout) * dt
+    tab = np.zeros((nout, 8))
+    road = np.column_stack([np.interp(t, maneuver.time, maneuver.table[:, IN_ROAD + i])
+                            for i in range(4)])
+    tab[:-1, :4] = np.diff(road, axis=0) / dt
+    n = max(int(n_valid), 1)
+    mx = out_b[:n, S.INDEX["roll_moment"]]
+    my = out_b[:n, S.INDEX["pitch_moment"]]
+    mx = np.concatenate([mx, np.full(nout - n, mx[-1])])
+    my = np.concatenate([my, np.full(nout - n, my[-1])])
+    tab[:, 4] = mx
+    tab[:, 5] = my
+    th, ph = _attitude(amc, vehicle, mx, my)
+    tab[:, 6] = th
+    tab[:, 7] = ph
+    return tab
+
+
+def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehicles, model,
+                           statics):
+    """Iterate passes of the maneuver so that the AMC previews the disturbances it will meet
+    (section 3.2.2): pass 1 holds the current value, later passes use the moments of the pass
+    before, until they change by less than ``tolerance`` x their peak. Returns the pass count."""
+    if not any(a is not None and a.preview == "deterministic" for a in amcs):
+        return 0
+    amc0 = next(a for a in amcs if a is not None)
+    prev_tables = None
+    passes = 1
+    for _ in range(amc0.iterations):
+        tables = [_preview_table(a, v, out[b], ev[b, KN.E_NVALID], maneuver, dt, nout)
+                  if a is not None else None for b, (a, v) in enumerate(zip(amcs, vehicles,
+                                                                            strict=True))]
+        if prev_tables is not None:
+            # under-relaxed fixed-point iteration on the previewed moments
+            change = 0.0
+            for b, (t_new, t_old) in enumerate(zip(tables, prev_tables, strict=True)):
+                if t_new is None:
+                    continue
+                peak = max(np.abs(t_new[:, 4:6]).max(), 1.0)
+                change = max(change, float(np.sqrt(np.mean((t_new[:, 4:6] - t_old[:, 4:6]) ** 2))
+                                     / peak))
+                mixed = 0.5 * (t_new + t_old)
+                vv = vehicles[b]
+                mixed[:, 6], mixed[:, 7] = _attitude(amcs[b], vv, mixed[:, 4], mixed[:, 5])
+                tables[b] = mixed
+            if change < amc0.tolerance:
+                break
+        prev_tables = tables
+        _, cp, _, _ = resolve_control(control, vehicles, model=model, dt=dt, maneuver=maneuver,
+                                      statics=statics, tables=tables)
+        run(cp)
+        passes += 1
+    return passes
+
+
+def _attitude(amc, vehicle, mx, my):
+    from ..control.amc import desired_attitude
+
+    return desired_attitude(vehicle, mx, my, math.degrees(amc.roll_limit),
+                            math.degrees(amc.pitch_limit))
 
 
 def _make_result(model, out, xout, ev, meta, vname) -> SimResult:

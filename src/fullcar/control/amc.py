@@ -1,0 +1,268 @@
+"""Attitude motion control: discrete LQ tracking with preview on the 7-DOF linear vertical model
+(thesis section 3.2, eqs. 68-80, Appendix C). The derivation is in docs/amc.md."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from ..models.layout import L_PITCH, L_PITCH_RATE, L_ROLL, L_ROLL_RATE, L_ZC_DOT, L_ZS, L_ZT
+from ..models.vertical7 import linear_matrices
+from ..params.fields import param, validate_dataclass
+from ..params.vehicle import GRAVITY
+from . import kernels as K
+
+PREVIEW_MODES = {"deterministic": K.AMC_DETERMINISTIC, "rate": K.AMC_RATE, "hold": K.AMC_HOLD}
+"""Preview information (section 3.2.2): future disturbances known (from a first pass of the same
+maneuver, iterated), the current rate of change extrapolated, or the current value held."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class AMCWeights:
+    """Weights of the performance index, eq. (72) (SI; defaults tuned in docs/amc.md)."""
+
+    heave_acc: float = param(1.0, unit="1/(m/s^2)^2", doc="rho_1: heave acceleration", lo=0)
+    pitch_acc: float = param(1.0, unit="1/(rad/s^2)^2", doc="rho_2: pitch acceleration", lo=0)
+    roll_acc: float = param(1.0, unit="1/(rad/s^2)^2", doc="rho_3: roll acceleration", lo=0)
+    susp_travel: float = param(1e3, unit="1/m^2", doc="rho_4..7: suspension travel", lo=0)
+    pitch_track: float = param(1e5, unit="1/rad^2", doc="rho_8: pitch tracking error", lo=0)
+    roll_track: float = param(1e5, unit="1/rad^2", doc="rho_9: roll tracking error", lo=0)
+    tire_defl: float = param(1e5, unit="1/m^2", doc="rho_10..13: tire deflection", lo=0)
+    force: float = param(1e-5, unit="1/N^2", doc="rho_14..17: control force", lo=0)
+
+    def __post_init__(self) -> None:
+        validate_dataclass(self, "AMC weights")
+
+    def rho(self) -> np.ndarray:
+        """rho_1 .. rho_17 of eq. (72), shape (17,)."""
+        return np.array([self.heave_acc, self.pitch_acc, self.roll_acc]
+                        + [self.susp_travel] * 4 + [self.pitch_track, self.roll_track]
+                        + [self.tire_defl] * 4 + [self.force] * 4)
+
+
+def cost_matrices(A, B, D, rho):
+    """Q, R, N1, N2, M1, M2 of Appendix C from rho_1..17 (eq. 72 expanded).
+
+    The accelerations are rows 1, 4, 5 of the continuous model (heave, pitch, roll):
+    acc = A_r x + B_r u + D_r w. In x (not x_d - x) the stage cost is
+    x'Qx + u'Ru + w'M2w + 2x'N1u + 2x'N2w + 2w'M1u - 2 x_d' Q_t x + x_d' Q_t x_d.
+    """
+    rows = [L_ZC_DOT, L_PITCH_RATE, L_ROLL_RATE]
+    W = np.diag(rho[:3])
+    Ar, Br, Dr = A[rows], B[rows], D[rows]
+    Q = Ar.T @ W @ Ar
+    for i in range(4):
+        Q[L_ZS + i, L_ZS + i] += rho[3 + i]
+        Q[L_ZT + i, L_ZT + i] += rho[9 + i]
+    Q[L_PITCH, L_PITCH] += rho[7]
+    Q[L_ROLL, L_ROLL] += rho[8]
+    R = Br.T @ W @ Br + np.diag(rho[13:17])
+    N1 = Ar.T @ W @ Br
+    N2 = Ar.T @ W @ Dr
+    M1 = Dr.T @ W @ Br
+    M2 = Dr.T @ W @ Dr
+    return Q, R, N1, N2, M1, M2
+
+
+def discretize(A, B, D, dt, method="euler"):
+    """A1, B1, D1 of eq. (69): ``euler`` (A1 = I + A dt, B1 = B dt, D1 = D dt, as the thesis) or
+    ``zoh`` (exact zero-order hold via the matrix exponential)."""
+    n = A.shape[0]
+    if method == "euler":
+        return np.eye(n) + A * dt, B * dt, D * dt
+    if method == "zoh":
+        m = B.shape[1] + D.shape[1]
+        big = np.zeros((n + m, n + m))
+        big[:n, :n] = A
+        big[:n, n:] = np.hstack([B, D])
+        e = sla.expm(big * dt)
+        return e[:n, :n], e[:n, n : n + B.shape[1]], e[:n, n + B.shape[1] :]
+    raise ValueError(f"unknown discretization '{method}'; valid: euler, zoh")
+
+
+def uncontrollable_directions(vehicle) -> np.ndarray:
+    """Row vectors L (3, 17) of the conserved quantities of the linear model: with
+    q_i = z_si + z_ti + y_i phi - x_i theta = z_oi - z_c, the differences q_fl - q_j change only
+    with the road (L A = 0, L B = 0). They are the model's three uncontrollable modes (eigenvalue 0
+    in continuous time, 1 after discretisation: the road's warp and its height relative to the
+    body), so the Riccati equation is solved on the 14-dimensional controllable subspace
+    L x = 0 (docs/amc.md)."""
+    xi, yi = vehicle.corner_x, vehicle.corner_y
+    q = np.zeros((4, 17))
+    for i in range(4):
+        q[i, L_ZS + i] = 1.0
+        q[i, L_ZT + i] = 1.0
+        q[i, L_ROLL] = yi[i]
+        q[i, L_PITCH] = -xi[i]
+    return np.stack([q[0] - q[1], q[0] - q[2], q[0] - q[3]])
+
+
+class AMC:
+    """LQ attitude motion controller for ``vehicle``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    weights : AMCWeights or dict of its fields, optional
+    preview : "deterministic" | "rate" | "hold"
+    preview_time : float
+        Preview window, s (0.3 s as the thesis); 0 means no preview.
+    roll_limit_deg, pitch_limit_deg : float
+        Limits of the desired roll and pitch (20 and 10 deg, section 3.2.1).
+    max_force : float, optional
+        Actuator force limit per corner, N (default: the vehicle's ``max_active_force``).
+    discretization : "euler" | "zoh"
+    iterations : int
+        Passes of the maneuver used to build the deterministic preview (>= 1).
+    tolerance : float
+        Deterministic preview: stop iterating when the RMS change of the previewed disturbance
+        moments between passes is below this fraction of their peak (passes are under-relaxed
+        by 1/2).
+    """
+
+    def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
+                 preview_time: float = 0.3, roll_limit_deg: float = 20.0,
+                 pitch_limit_deg: float = 10.0, max_force: float | None = None,
+                 discretization: str = "euler", iterations: int = 5, tolerance: float = 0.02):
+        if isinstance(weights, dict):
+            unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
+            if unknown:
+                raise ValueError(f"unknown AMC weights {sorted(unknown)}; valid: "
+                                 f"{', '.join(f.name for f in dataclasses.fields(AMCWeights))}")
+            weights = AMCWeights(**weights)
+        self.weights = weights or AMCWeights()
+        if preview not in PREVIEW_MODES:
+            raise ValueError(f"unknown preview '{preview}'; valid: {', '.join(PREVIEW_MODES)}")
+        for name, val, hi in (("roll_limit_deg", roll_limit_deg, 90.0),
+                              ("pitch_limit_deg", pitch_limit_deg, 90.0)):
+            if not (math.isfinite(val) and 0 < val <= hi):
+                raise ValueError(f"AMC: {name} = {val!r} is out of range; allowed (0, {hi:g}]")
+        if not (math.isfinite(preview_time) and preview_time >= 0):
+            raise ValueError(f"AMC: preview_time = {preview_time!r} s must be >= 0")
+        fmax = vehicle.max_active_force if max_force is None else max_force
+        if not (math.isfinite(fmax) and fmax > 0):
+            raise ValueError(f"AMC: max_force = {fmax!r} N is out of range; allowed (0, inf)")
+        if not (isinstance(iterations, int) and iterations >= 1):
+            raise ValueError(f"AMC: iterations = {iterations!r} must be an integer >= 1")
+        if not (0 < tolerance < 1):
+            raise ValueError(f"AMC: tolerance = {tolerance!r} is out of range; allowed (0, 1)")
+        self.vehicle = vehicle
+        self.preview = preview
+        self.preview_time = float(preview_time)
+        self.roll_limit = math.radians(roll_limit_deg)
+        self.pitch_limit = math.radians(pitch_limit_deg)
+        self.max_force = float(fmax)
+        self.discretization = discretization
+        self.iterations = iterations
+        self.tolerance = tolerance
+        discretize(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), 1.0, discretization)
+        R = cost_matrices(*linear_matrices(vehicle), self.weights.rho())[1]
+        ev = np.linalg.eigvalsh(0.5 * (R + R.T))
+        if ev.min() <= 1e-12 * max(ev.max(), 1e-300):
+            raise ValueError(f"AMC weights make R singular (eigenvalues {ev}); the control-force "
+                             f"weight 'force' (rho_14..17) = {self.weights.force:g} must be > 0")
+
+    name = "amc"
+
+    def design(self, dt: float) -> dict:
+        """Discrete design at sample period ``dt`` (s): matrices of eqs. (69), (73), the Riccati
+        solution P (eq. 75), gains K1 (x), K3 (w), K4 (b_R), the closed loop A1 + B1 K1 and the
+        preview gains F_j (4 x 8 each, on z = [w, theta_d, phi_d]) with the tail gain."""
+        A, B, D = linear_matrices(self.vehicle)
+        A1f, B1f, D1f = discretize(A, B, D, dt, self.discretization)
+        Qf, R, N1f, N2f, M1, M2 = cost_matrices(A, B, D, self.weights.rho())
+        Qtf = np.zeros((17, 2))
+        Qtf[L_PITCH, 0] = self.weights.pitch_track
+        Qtf[L_ROLL, 1] = self.weights.roll_track
+        # controllable subspace: orthonormal basis T of {x : L x = 0}
+        T = sla.null_space(uncontrollable_directions(self.vehicle))
+        A1, B1, D1 = T.T @ A1f @ T, T.T @ B1f, T.T @ D1f
+        Q, N1, N2, Qt = T.T @ Qf @ T, T.T @ N1f, T.T @ N2f, T.T @ Qtf
+        n = T.shape[1]
+        try:
+            P = sla.solve_discrete_are(A1, B1, Q, R, s=N1)
+        except (np.linalg.LinAlgError, ValueError) as e:
+            raise ValueError(
+                f"AMC Riccati equation has no stabilising solution for weights {self.weights} "
+                f"at dt = {dt:g} s ({e}); raise the tracking/travel weights or lower 'force'"
+            ) from None
+        H = R + B1.T @ P @ B1
+        Hinv = np.linalg.inv(H)
+        Kc = -Hinv @ (B1.T @ P @ A1 + N1.T)
+        K3 = -Hinv @ (M1.T + B1.T @ P @ D1)
+        K4 = -Hinv @ B1.T
+        Acl = A1 + B1 @ Kc
+        Gw = N2 + A1.T @ P @ D1 + (N1 + A1.T @ P @ B1) @ K3
+        G = np.hstack([Gw, -Qt])  # b_k = Acl' b_{k+1} + G z_k  (docs/amc.md)
+        npv = int(round(self.preview_time / dt))
+        F = np.empty((npv + 1, 4, K.N_Z))
+        M = np.eye(n)
+        for j in range(npv):
+            F[j] = K4 @ M @ G
+            M = M @ Acl.T
+        F[npv] = K4 @ M @ np.linalg.solve(np.eye(n) - Acl.T, G)
+        return {"A1": A1f, "B1": B1f, "D1": D1f, "Q": Qf, "R": R, "N1": N1f, "N2": N2f,
+                "M1": M1, "M2": M2, "T": T, "P": P, "K1": Kc @ T.T, "K3": K3, "K4": K4,
+                "Acl_c": Acl, "A1_c": A1, "B1_c": B1, "D1_c": D1, "Q_c": Q, "N1_c": N1,
+                "G": G, "F": F, "np": npv}
+
+    def params(self, *, dt: float, model: str, maneuver=None, static=None, table=None,
+               mode=None) -> np.ndarray:
+        """The packed AMC block (layout ``CA_*`` after the ESC block), without the ESC part.
+
+        ``static`` = (x_s, x_t) static compressions to subtract (eqs. 88-89; zero on the linear
+        plant); ``table`` (n, 8) the deterministic preview [w, theta_d, phi_d] per sample.
+        """
+        if maneuver is not None and self.preview_time > maneuver.duration:
+            raise ValueError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
+                             f"maneuver ({maneuver.duration:g} s)")
+        d = self.design(dt)
+        npv = d["np"]
+        tab = np.zeros((0, K.N_Z)) if table is None else np.asarray(table, dtype=float)
+        n = K.CA_F - K.CA_BASE + (npv + 1) * 4 * K.N_Z + tab.size
+        out = np.zeros(n)
+        o = -K.CA_BASE
+        mode_code = PREVIEW_MODES[self.preview] if mode is None else mode
+        if mode_code == K.AMC_DETERMINISTIC and table is None:
+            mode_code = K.AMC_HOLD  # first pass of the deterministic iteration
+        out[o + K.CA_MODE] = mode_code
+        out[o + K.CA_NP] = npv
+        v = self.vehicle
+        out[o + K.CA_MGHR] = v.sprung_mass * GRAVITY * max(v.cg_to_roll_axis, 1e-6)
+        out[o + K.CA_MGHP] = v.sprung_mass * GRAVITY * max(v.cg_to_pitch_axis, 1e-6)
+        out[o + K.CA_ROLL_LIM] = self.roll_limit
+        out[o + K.CA_PITCH_LIM] = self.pitch_limit
+        out[o + K.CA_FMAX] = self.max_force
+        out[o + K.CA_NTAB] = tab.shape[0]
+        if static is not None:
+            out[o + K.CA_XS0 : o + K.CA_XS0 + 4] = static[0]
+            out[o + K.CA_XT0 : o + K.CA_XT0 + 4] = static[1]
+        out[o + K.CA_K : o + K.CA_K + 68] = d["K1"].ravel()
+        out[o + K.CA_KW : o + K.CA_KW + 24] = d["K3"].ravel()
+        f0 = o + K.CA_F
+        out[f0 : f0 + d["F"].size] = d["F"].ravel()
+        out[f0 + d["F"].size :] = tab.ravel()
+        return out
+
+    def __repr__(self) -> str:
+        return (f"AMC(preview={self.preview!r}, preview_time={self.preview_time}, "
+                f"weights={self.weights})")
+
+
+def desired_attitude(vehicle, mx, my, roll_limit_deg=20.0, pitch_limit_deg=10.0):
+    """Eq. (80) along arrays of moments (N m): (theta_d, phi_d) in rad, clipped."""
+    cp = np.zeros(K.CA_F + 1)
+    cp[K.CA_MGHR] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_roll_axis
+    cp[K.CA_MGHP] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_pitch_axis
+    cp[K.CA_ROLL_LIM] = math.radians(roll_limit_deg)
+    cp[K.CA_PITCH_LIM] = math.radians(pitch_limit_deg)
+    out = np.array([K.amc_desired(float(a), float(b), cp) for a, b in zip(np.ravel(mx),
+                                                                          np.ravel(my),
+                                                                          strict=True)])
+    return out[:, 0], out[:, 1]
+
+
