@@ -118,6 +118,10 @@ class AMC:
     discretization : "euler" | "zoh"
     iterations : int
         Passes of the maneuver used to build the deterministic preview (>= 1).
+    moment_filter_hz : float
+        Cut-off of the first-order low-pass on the measured disturbance moments (the moment
+        estimate fed to eq. 80 and to the preview), Hz; the deterministic preview table is
+        smoothed forward and backward with the same filter (no lag).
     tolerance : float
         Deterministic preview: stop iterating when the RMS change of the previewed disturbance
         moments between passes is below this fraction of their peak (passes are under-relaxed
@@ -127,7 +131,8 @@ class AMC:
     def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
                  preview_time: float = 0.3, roll_limit_deg: float = 20.0,
                  pitch_limit_deg: float = 10.0, max_force: float | None = None,
-                 discretization: str = "euler", iterations: int = 5, tolerance: float = 0.02):
+                 discretization: str = "euler", iterations: int = 5, tolerance: float = 0.02,
+                 moment_filter_hz: float = 2.0):
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
             if unknown:
@@ -148,6 +153,10 @@ class AMC:
             raise ValueError(f"AMC: max_force = {fmax!r} N is out of range; allowed (0, inf)")
         if not (isinstance(iterations, int) and iterations >= 1):
             raise ValueError(f"AMC: iterations = {iterations!r} must be an integer >= 1")
+        if not (math.isfinite(moment_filter_hz) and moment_filter_hz > 0):
+            raise ValueError(f"AMC: moment_filter_hz = {moment_filter_hz!r} is out of range; "
+                             "allowed (0, inf) Hz")
+        self.moment_filter_hz = float(moment_filter_hz)
         if not (0 < tolerance < 1):
             raise ValueError(f"AMC: tolerance = {tolerance!r} is out of range; allowed (0, 1)")
         self.vehicle = vehicle
@@ -238,6 +247,7 @@ class AMC:
         out[o + K.CA_PITCH_LIM] = self.pitch_limit
         out[o + K.CA_FMAX] = self.max_force
         out[o + K.CA_NTAB] = tab.shape[0]
+        out[o + K.CA_ALPHA] = self.filter_alpha(dt)
         if static is not None:
             out[o + K.CA_XS0 : o + K.CA_XS0 + 4] = static[0]
             out[o + K.CA_XT0 : o + K.CA_XT0 + 4] = static[1]
@@ -247,6 +257,21 @@ class AMC:
         out[f0 : f0 + d["F"].size] = d["F"].ravel()
         out[f0 + d["F"].size :] = tab.ravel()
         return out
+
+    def filter_alpha(self, dt: float) -> float:
+        """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""
+        tau = 1.0 / (2 * math.pi * self.moment_filter_hz)
+        return dt / (tau + dt)
+
+    def smooth(self, signal: np.ndarray, dt: float) -> np.ndarray:
+        """Forward-backward (zero-lag) pass of the moment low-pass over a sampled signal."""
+        al = self.filter_alpha(dt)
+        y = np.asarray(signal, dtype=float).copy()
+        for rng in (range(1, y.size), range(y.size - 2, -1, -1)):
+            step = 1 if rng.step == 1 else -1
+            for i in rng:
+                y[i] = y[i - step] + al * (y[i] - y[i - step])
+        return y
 
     def __repr__(self) -> str:
         return (f"AMC(preview={self.preview!r}, preview_time={self.preview_time}, "

@@ -18,19 +18,19 @@ from ..sim.signals import (
     G_FY,
     G_MX,
     G_MY,
+    G_OMEGA,
     G_PITCH,
     G_PITCH_RATE,
     G_ROLL,
     G_ROLL_RATE,
-    G_SUSP,
-    G_W,
-    G_WU,
-    G_OMEGA,
     G_STEER,
+    G_SUSP,
     G_TIRE,
     G_TORQUE,
     G_U,
     G_V,
+    G_W,
+    G_WU,
     G_YAW_RATE,
 )
 
@@ -265,16 +265,18 @@ CA_ROLL_LIM = CA_BASE + 4  # rad
 CA_PITCH_LIM = CA_BASE + 5  # rad
 CA_FMAX = CA_BASE + 6  # N
 CA_NTAB = CA_BASE + 7  # rows of the deterministic preview table
+CA_ALPHA = CA_BASE + 20  # moment low-pass factor dt / (tau + dt) (hold and rate modes)
 CA_XS0 = CA_BASE + 8  # 4, static suspension compression subtracted (eq. 88), m
 CA_XT0 = CA_BASE + 12  # 4, static tire compression subtracted (eq. 89), m
-CA_K = CA_BASE + 16  # (4, 17) state feedback K1
+CA_K = CA_BASE + 24  # (4, 17) state feedback K1
 CA_KW = CA_K + 68  # (4, 6) disturbance feedback K3
 CA_F = CA_KW + 24  # (np, 4, 8) preview gains, then the (4, 8) tail gain, then the table
 N_Z = 8  # preview vector z = [road velocities (4), M_x, M_y, theta_d, phi_d]
 
 CSA_INIT = 32
 CSA_PREV = 33  # 8, previous z (rate mode)
-CSA_Z = 41  # 8, current z
+CSA_M = 41  # 2, filtered moments
+CSA_RATE = 43  # 8, low-passed rate of change of z per sample (rate mode)
 
 
 @njit(cache=True)
@@ -316,8 +318,16 @@ def amc_step(k, row, s, cp, cs, cout):
     z = np.empty(N_Z)
     for i in range(4):
         z[i] = s[S_ROADV + i]
-    z[4] = row[G_MX]
-    z[5] = row[G_MY]
+    # measured moments through a first-order low-pass (the moment estimate): the tire forces
+    # also react to the body's own tilting, which must not feed back into eq. (80) at once
+    if cs[CSA_INIT] == 0.0:
+        cs[CSA_M] = row[G_MX]
+        cs[CSA_M + 1] = row[G_MY]
+    al = cp[CA_ALPHA]
+    cs[CSA_M] += al * (row[G_MX] - cs[CSA_M])
+    cs[CSA_M + 1] += al * (row[G_MY] - cs[CSA_M + 1])
+    z[4] = cs[CSA_M]
+    z[5] = cs[CSA_M + 1]
     th_d, ph_d = amc_desired(z[4], z[5], cp)
     z[6] = th_d
     z[7] = ph_d
@@ -334,7 +344,9 @@ def amc_step(k, row, s, cp, cs, cout):
             cs[CSA_PREV + j] = z[j]
     rate = np.empty(N_Z)
     for j in range(N_Z):
-        rate[j] = z[j] - cs[CSA_PREV + j]
+        # rate of change per sample, through the same low-pass as the moments
+        cs[CSA_RATE + j] += al * (z[j] - cs[CSA_PREV + j] - cs[CSA_RATE + j])
+        rate[j] = cs[CSA_RATE + j]
         cs[CSA_PREV + j] = z[j]
     for i in range(4):
         acc = 0.0

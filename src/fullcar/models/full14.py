@@ -199,11 +199,13 @@ def rhs14(x, s, p, tire, tc, dx, aux):
 
     aux[A_AX] = u_dot - r * v
     aux[A_AY] = v_dot + r * u
-    # disturbance moments of eq. (71): the sprung share of the tire forces acting at the roll and
-    # pitch centres (no feedback of the body's own roll/pitch acceleration)
-    share = m / p[P_MT]
-    aux[A_MX] = hr * share * sum_fyg
-    aux[A_MY] = -hp * share * sum_fxg
+    # disturbance moments of eq. (71): the sprung mass's centripetal force m u r at the roll
+    # centre and its longitudinal inertia force at the pitch centre. The centripetal estimate
+    # (rather than the measured lateral acceleration, which also carries the body's reaction to
+    # its own tilting) keeps the AMC's eq. (80) free of a fast feedback loop; in a steady turn
+    # both are the same.
+    aux[A_MX] = hr * m * r * u
+    aux[A_MY] = -hp * m * aux[A_AX]
     aux[A_STEER] = delta
 
 

@@ -116,6 +116,6 @@ def rhs7h(x, s, p, tire, tc, dx, aux):
     m = p[P_M]
     aux[A_AX] = u_dot - r * v
     aux[A_AY] = v_dot + r * u
-    aux[A_MX] = p[P_HR] * m / mt * sum_fyg
-    aux[A_MY] = -p[P_HP] * m / mt * sum_fxg
+    aux[A_MX] = p[P_HR] * m * r * u
+    aux[A_MY] = -p[P_HP] * m * aux[A_AX]
     aux[A_STEER] = delta

@@ -271,6 +271,8 @@ def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout):
     my = out_b[:n, S.INDEX["pitch_moment"]]
     mx = np.concatenate([mx, np.full(nout - n, mx[-1])])
     my = np.concatenate([my, np.full(nout - n, my[-1])])
+    mx = amc.smooth(mx, dt)
+    my = amc.smooth(my, dt)
     tab[:, 4] = mx
     tab[:, 5] = my
     th, ph = _attitude(amc, vehicle, mx, my)

@@ -25,10 +25,10 @@ _BASE = [
     ("ax", "m/s^2", "longitudinal acceleration u' - r v"),
     ("ay", "m/s^2", "lateral acceleration v' + r u"),
     ("steer", "rad", "front road-wheel steer angle, positive to the left"),
-    ("roll_moment", "N m", "M_x of eq. (71): h_r times the sprung share m/m_T of the tire "
-     "lateral forces"),
-    ("pitch_moment", "N m", "M_y of eq. (71): -h_p times the sprung share of the tire "
-     "longitudinal forces"),
+    ("roll_moment", "N m", "M_x of eq. (71): h_r m u r, the sprung mass's centripetal force "
+     "at the roll centre"),
+    ("pitch_moment", "N m", "M_y of eq. (71): -h_p m a_x, the longitudinal force on the sprung "
+     "mass at the pitch centre"),
     ("yaw_rate_ref", "rad/s", "ESC reference yaw rate (eq. 48)"),
     ("sliding_surface", "rad/s", "ESC sliding surface s (eq. 47)"),
     ("roll_ref", "rad", "AMC desired roll angle (eq. 80)"),

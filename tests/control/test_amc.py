@@ -1,0 +1,155 @@
+"""Attitude motion control (section 3.2): design checks and closed-loop checks."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import fullcar
+from fullcar import maneuvers as M
+from fullcar.control import AMC
+from fullcar.control.amc import cost_matrices, desired_attitude, uncontrollable_directions
+from fullcar.models.layout import IN_MU, IN_MX, N_INPUT
+from fullcar.models.vertical7 import linear_matrices
+
+
+def _moment_maneuver(mx_of_t, duration=4.0, dt=0.005):
+    t = np.arange(0.0, duration + dt / 2, dt)
+    tab = np.zeros((t.size, N_INPUT))
+    tab[:, IN_MU : IN_MU + 4] = 1.0
+    tab[:, IN_MX] = mx_of_t(t)
+    return M.Maneuver("moment", duration, 0.0, t, tab)
+
+
+def test_uncontrollable_modes_are_the_road_warp(neutral):
+    A, B, D = linear_matrices(neutral)
+    L = uncontrollable_directions(neutral)
+    assert np.abs(L @ A).max() == 0 and np.abs(L @ B).max() == 0
+    assert np.linalg.matrix_rank(L) == 3
+    assert np.abs(L @ D[:, 4:]).max() == 0  # moments do not reach them; only the road does
+
+
+@pytest.mark.parametrize("disc", ["euler", "zoh"])
+def test_closed_loop_eigenvalues_inside_unit_circle(neutral, disc):
+    d = AMC(neutral, discretization=disc).design(0.005)
+    assert np.abs(np.linalg.eigvals(d["Acl_c"])).max() < 1.0
+    # on the full 17 states only the three uncontrollable road modes stay at 1
+    ev = np.abs(np.linalg.eigvals(d["A1"] + d["B1"] @ d["K1"]))
+    assert np.sum(ev > 1 - 1e-9) == 3 and ev.max() < 1 + 1e-9
+
+
+def test_lq_gain_is_optimal_against_perturbed_gains(oversteer):
+    d = AMC(oversteer).design(0.005)
+    A, B, Q, R, N = d["A1_c"], d["B1_c"], d["Q_c"], d["R"], d["N1_c"]
+    K = d["K1"] @ d["T"]  # gain in controllable coordinates
+
+    def cost(Kx, x0):
+        Acl = A + B @ Kx
+        W = Q + Kx.T @ R @ Kx + N @ Kx + Kx.T @ N.T
+        S = sla.solve_discrete_lyapunov(Acl.T, W)
+        return float(x0 @ S @ x0)
+
+    rng = np.random.default_rng(1)
+    x0 = rng.normal(size=A.shape[0]) * 0.01
+    j_opt = cost(K, x0)
+    for _ in range(20):
+        dK = rng.normal(size=K.shape) * 0.02 * np.abs(K).max()
+        assert np.abs(np.linalg.eigvals(A + B @ (K + dK))).max() < 1  # still stabilising
+        assert cost(K + dK, x0) > j_opt
+
+
+def test_riccati_matches_printed_structure(neutral):
+    """Appendix C: q_ij = rho1 a1i a1j + rho2 a4i a4j + rho3 a5i a5j (+ diagonal weights)."""
+    A, B, D = linear_matrices(neutral)
+    rho = AMC(neutral).weights.rho()
+    Q, R, N1, N2, M1, M2 = cost_matrices(A, B, D, rho)
+    i, j = 5, 13  # a suspension and a wheel-velocity state
+    expect = rho[0] * A[0, i] * A[0, j] + rho[1] * A[3, i] * A[3, j] + rho[2] * A[4, i] * A[4, j]
+    assert Q[i, j] == pytest.approx(expect)
+    assert R[0, 0] == pytest.approx(rho[0] * B[0, 0] ** 2 + rho[1] * B[3, 0] ** 2
+                                    + rho[2] * B[4, 0] ** 2 + rho[13])
+    assert N1[0, 0] == pytest.approx(rho[0] * A[0, 0] * B[0, 0] + rho[1] * A[3, 0] * B[3, 0]
+                                     + rho[2] * A[4, 0] * B[4, 0])
+
+
+def test_constant_roll_target_tracked_to_predicted_offset(neutral):
+    """Constant M_x on the linear plant: desired roll from eq. (80); the closed loop settles at
+    the steady state the design predicts, x_ss = (I - Acl)^-1 (B1 u_ff + D1 w)."""
+    mx = 3000.0
+    m = _moment_maneuver(lambda t: np.full_like(t, mx), duration=6.0)
+    amc = AMC(neutral, preview="hold")
+    r = fullcar.simulate(neutral, m, model="7dof-v", control=amc)
+    th_d, ph_d = desired_attitude(neutral, [mx], [0.0])
+    assert r["roll_ref"][-1] == pytest.approx(ph_d[0])
+    assert ph_d[0] < 0  # tilt against the moment
+    d = amc.design(0.005)
+    T = d["T"]
+    z = np.array([0, 0, 0, 0, mx, 0.0, th_d[0], ph_d[0]])
+    u_ff = d["K3"] @ z[:6] + d["F"].sum(axis=0) @ z
+    xi_ss = np.linalg.solve(np.eye(T.shape[1]) - d["Acl_c"], d["B1_c"] @ u_ff + d["D1_c"] @ z[:6])
+    x_ss = T @ xi_ss
+    assert r["roll"][-1] == pytest.approx(x_ss[2], rel=1e-3)
+    assert r["roll"][-1] < 0 and abs(r["roll"][-1]) > 0.5 * abs(ph_d[0])
+
+
+def test_preview_reduces_tracking_error_on_step(neutral):
+    m = _moment_maneuver(lambda t: np.where(t >= 1.0, 4000.0, 0.0), duration=3.0)
+
+    def err(preview, window):
+        r = fullcar.simulate(neutral, m, model="7dof-v",
+                             control=AMC(neutral, preview=preview, preview_time=window))
+        return float(np.sum((r["roll"] - r["roll_ref"]) ** 2))
+
+    e_prev = err("deterministic", 0.3)
+    e_none = err("deterministic", 0.0)
+    assert e_prev < 0.8 * e_none
+
+
+def test_rest_forces_near_zero(neutral, oversteer):
+    for car in (neutral, oversteer):
+        r = fullcar.simulate(car, M.straight(speed_kph=0.0, duration=3.0), control="amc")
+        assert np.abs(r.corners("f_act")).max() < 1.0  # N: no start-up spike, no static error
+        assert np.abs(r["roll"]).max() < 1e-6
+
+
+def test_steady_curve_evens_loads(neutral):
+    m = M.get("steady-curve")
+    p = fullcar.simulate(neutral, m)
+    a = fullcar.simulate(neutral, m, control="amc")
+    assert a.ok and a.meta["preview_passes"] >= 2
+    k = np.searchsorted(p.time, 3.0)
+    dfz_p = p["fz_fr"][k] - p["fz_fl"][k]
+    dfz_a = a["fz_fr"][k] - a["fz_fl"][k]
+    dfy_p = p["fy_fr"][k] - p["fy_fl"][k]
+    dfy_a = a["fy_fr"][k] - a["fy_fl"][k]
+    assert dfz_a < 0.6 * dfz_p and abs(dfy_a) < 0.6 * abs(dfy_p)
+    assert p["roll"][k] > 0 > a["roll"][k]  # tilts into the (left) curve
+    assert a["roll_ref"][k] == pytest.approx(-math.radians(20.0))  # saturated at the limit
+    assert np.abs(a.corners("f_act")).max() <= neutral.max_active_force + 1e-9
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"weights": {"force": 0.0}}, r"R singular"),
+    ({"weights": {"roll_track": -1.0}}, r"'roll_track' = -1"),
+    ({"weights": {"comfort": 1.0}}, r"unknown AMC weights"),
+    ({"preview_time": -0.1}, r"preview_time"),
+    ({"roll_limit_deg": 0.0}, r"roll_limit_deg"),
+    ({"max_force": 0.0}, r"max_force"),
+    ({"preview": "psychic"}, r"unknown preview"),
+])
+def test_bad_settings(neutral, kw, match):
+    with pytest.raises(ValueError, match=match):
+        AMC(neutral, **kw)
+
+
+def test_preview_longer_than_maneuver(neutral):
+    with pytest.raises(ValueError, match="longer than the maneuver"):
+        fullcar.simulate(neutral, M.straight(0, 0.2), control=AMC(neutral, preview_time=0.5))
+
+
+def test_rate_and_hold_modes_run(neutral):
+    m = M.steady_curve(speed_kph=60, steer_deg=1.5, duration=3.0)
+    for mode in ("rate", "hold"):
+        r = fullcar.simulate(neutral, m, control=AMC(neutral, preview=mode))
+        assert r.ok and r["roll"][-1] < 0
