@@ -140,9 +140,17 @@ EVENT_KINDS = {EV_NAN: "nan", EV_ROLL: "roll_limit", EV_PITCH: "pitch_limit",
 LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_SPIN_COEF, LIM_RATE0, LIM_STAB = 0, 1, 2, 3, 4, 5
 N_LIMITS = 6
 
-# event record layout: kind, time, value, samples written
+# event record layout: kind, time, value, samples simulated
 E_KIND, E_TIME, E_VALUE, E_NVALID = 0, 1, 2, 3
 N_EVENT = 4
+
+# per-run metrics, accumulated at every sample whatever is logged
+(MT_MAX_ROLL, MT_MAX_PITCH, MT_MAX_YAW_RATE, MT_MAX_SPEED, MT_MIN_SPEED, MT_FINAL_U, MT_FINAL_V,
+ MT_FINAL_YAW_RATE, MT_SUM_BETA2, MT_COUNT, MT_MAX_BETA, MT_MAX_AY, MT_FINAL_TIME) = range(13)
+N_METRIC = 13
+METRIC_NAMES = ("max_abs_roll", "max_abs_pitch", "max_abs_yaw_rate", "max_speed", "min_speed",
+                "final_u", "final_v", "final_yaw_rate", "sum_beta2", "count", "max_abs_beta",
+                "max_abs_ay", "final_time")
 
 
 @njit(cache=True)
@@ -262,6 +270,38 @@ def _fill_row(model, t, x, dx, aux, p, cout, row):
 
 
 @njit(cache=True)
+def _accumulate(k, row, mt):
+    """Running metrics of one sample (NaN signals of a plant are skipped)."""
+    a = abs(row[G_ROLL])
+    if a > mt[MT_MAX_ROLL]:
+        mt[MT_MAX_ROLL] = a
+    a = abs(row[G_PITCH])
+    if a > mt[MT_MAX_PITCH]:
+        mt[MT_MAX_PITCH] = a
+    a = abs(row[G_YAW_RATE])
+    if a > mt[MT_MAX_YAW_RATE]:
+        mt[MT_MAX_YAW_RATE] = a
+    sp = row[G_SPEED]
+    if sp > mt[MT_MAX_SPEED]:
+        mt[MT_MAX_SPEED] = sp
+    if sp < mt[MT_MIN_SPEED]:
+        mt[MT_MIN_SPEED] = sp
+    b = row[G_BETA]
+    if b == b:
+        mt[MT_SUM_BETA2] += b * b
+        if abs(b) > mt[MT_MAX_BETA]:
+            mt[MT_MAX_BETA] = abs(b)
+    a = abs(row[G_AY])
+    if a > mt[MT_MAX_AY]:
+        mt[MT_MAX_AY] = a
+    mt[MT_COUNT] = k + 1
+    mt[MT_FINAL_U] = row[G_U]
+    mt[MT_FINAL_V] = row[G_V]
+    mt[MT_FINAL_YAW_RATE] = row[G_YAW_RATE]
+    mt[MT_FINAL_TIME] = row[G_TIME]
+
+
+@njit(cache=True)
 def auto_substeps(dt, x, model, p, limits):
     """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
 
@@ -287,12 +327,14 @@ def auto_substeps(dt, x, model, p, limits):
 
 @njit(cache=True)
 def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, limits,
-               out, xout, ev):
-    """Integrate one run and log ``nout`` samples spaced ``dt`` apart.
+               out, xout, ev, mt, dec):
+    """Integrate one run of ``nout`` samples spaced ``dt`` apart; log every ``dec``-th sample
+    into out/xout (``dec`` = 0 logs nothing: metrics only) and accumulate metrics in mt.
 
     RK4 with ``nsub`` sub-steps per sample (h = dt / nsub); the maneuver inputs are interpolated at
     every stage time, controller commands are computed at each sample and held. out: (nout, N_SIG)
     signals; xout: (nout, nx) states; ev: (N_EVENT,) event record. Rows after an event stay NaN.
+    mt: (N_METRIC,) metrics (maxima, final values, sum of beta^2 for the RMS).
     """
     nx = x0.size
     x = x0.copy()
@@ -313,6 +355,9 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
     ev[E_TIME] = math.nan
     ev[E_VALUE] = math.nan
     ev[E_NVALID] = nout
+    for c in range(N_METRIC):
+        mt[c] = 0.0
+    mt[MT_MIN_SPEED] = math.inf
     for j in range(out.shape[0]):
         for c in range(out.shape[1]):
             out[j, c] = math.nan
@@ -326,10 +371,13 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             hint = _stage_inputs(t, tt, tab, hint, cout, s)
             _rhs(model, x, s, p, tire, tc, lin, k1, aux)
         _fill_row(model, t, x, k1, aux, p, cout, row)
-        for c in range(N_SIG):
-            out[k, c] = row[c]
-        for c in range(nx):
-            xout[k, c] = x[c]
+        if dec > 0 and k % dec == 0:
+            kr = k // dec
+            for c in range(N_SIG):
+                out[kr, c] = row[c]
+            for c in range(nx):
+                xout[kr, c] = x[c]
+        _accumulate(k, row, mt)
         # validity checks
         kind = EV_NONE
         value = 0.0
@@ -387,13 +435,14 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
 
 @njit(cache=True, parallel=True)
 def run_batch(model, tire, ctrl, X0, P, tc, lin, tt, tab, dt, nsub, nout, CP, limits,
-              OUT, XOUT, EV):
+              OUT, XOUT, EV, MT, dec):
     """Run every row of X0 (nb, nx) with parameters P (nb, N_PARAM) and controller parameters
-    CP (nb, N_CPARAM) in parallel; outputs OUT (nb, nout, N_SIG), XOUT (nb, nout, nx),
-    EV (nb, N_EVENT)."""
+    CP (nb, ncp) in parallel; outputs OUT (nb, nrec, N_SIG), XOUT (nb, nrec, nx),
+    EV (nb, N_EVENT), MT (nb, N_METRIC). Each run is independent and deterministic, so the
+    results do not depend on the thread count."""
     for b in prange(X0.shape[0]):
         run_single(model, tire, ctrl, X0[b], P[b], tc, lin, tt, tab, dt, nsub, nout, CP[b],
-                   limits, OUT[b], XOUT[b], EV[b])
+                   limits, OUT[b], XOUT[b], EV[b], MT[b], dec)
 
 
 @njit(cache=True)

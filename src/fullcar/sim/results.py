@@ -36,8 +36,10 @@ class SimResult:
     """
 
     def __init__(self, signals: dict[str, np.ndarray], states: np.ndarray,
-                 state_names: list[str], events: list[Event], meta: dict):
+                 state_names: list[str], events: list[Event], meta: dict,
+                 metrics: dict | None = None):
         self.signals = signals
+        self.metrics = metrics or {}
         self.states = states
         self.state_names = list(state_names)
         self.events = events
@@ -70,8 +72,9 @@ class SimResult:
     def __repr__(self) -> str:
         m = self.meta
         ev = f", events={[str(e) for e in self.events]}" if self.events else ""
+        t_end = self.time[-1] if self.time.size else self.metrics.get("final_time", float("nan"))
         return (f"SimResult(model={m.get('model')}, tire={m.get('tire')}, control="
-                f"{m.get('control')}, n={self.time.size}, t_end={self.time[-1]:.3f} s{ev})")
+                f"{m.get('control')}, n={self.time.size}, t_end={t_end:.3f} s{ev})")
 
     def corners(self, name: str) -> np.ndarray:
         """A per-corner signal as an (n, 4) array in fl, fr, rl, rr order."""

@@ -96,7 +96,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
              tire: str = "pacejka", control=None, dt: float = 0.005, substeps: int | None = None,
              duration: float | None = None, method: str = "rk4", initial=None,
              limits: Limits | None = None, slip_speed: float = 2.0,
-             tire_model: Pacejka89 | None = None):
+             tire_model: Pacejka89 | None = None, log="full"):
     """Simulate ``vehicle`` through ``maneuver``.
 
     Parameters (keyword-only after the first two)
@@ -128,6 +128,10 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         Low-speed slip regularisation v_low, m/s (docs/models.md), in (0, 10].
     tire_model : Pacejka89, optional
         Coefficients for the Pacejka tire (default: the classic 1987 set).
+    log : "full" | int | "metrics"
+        What to keep: every sample, every n-th sample (an int n >= 1), or only the per-run
+        metrics (``res.metrics``: maxima, final values, RMS sideslip), which keeps memory bounded
+        for huge batches. Metrics are always computed from every sample.
 
     Returns
     -------
@@ -150,6 +154,14 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     if not (0 < slip_speed <= 10):
         raise ValueError(f"slip_speed = {slip_speed!r} m/s is out of range; allowed (0, 10] m/s")
     limits = limits or Limits()
+    if log == "full":
+        dec = 1
+    elif log == "metrics":
+        dec = 0
+    elif isinstance(log, int) and not isinstance(log, bool) and log >= 1:
+        dec = log
+    else:
+        raise ValueError(f"log = {log!r} is not valid; use 'full', 'metrics' or an int >= 1")
     vehicles = vehicle if isinstance(vehicle, (list, tuple)) else [vehicle]
     for v in vehicles:
         if not isinstance(v, Vehicle):
@@ -239,38 +251,45 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         xout = np.stack([r[1] for r in results])
         ev = np.zeros((nb, KN.N_EVENT))
         ev[:, KN.E_NVALID] = nout
+        mt = np.full((nb, KN.N_METRIC), np.nan)
+        dec = 1
     else:
-        out = np.empty((nb, nout, S.N_SIG))
-        xout = np.empty((nb, nout, _NX[model]))
+        deterministic = any(a is not None and a.preview == "deterministic" for a in amcs)
+        run_dec = dec if dec > 0 else (4 if deterministic else 0)
+        nrec = 1 if run_dec == 0 else (nout - 1) // run_dec + 1
+        out = np.empty((nb, nrec, S.N_SIG))
+        xout = np.empty((nb, nrec, _NX[model]))
         ev = np.empty((nb, KN.N_EVENT))
+        mt = np.empty((nb, KN.N_METRIC))
 
         def run(cp):
             KN.run_batch(MODELS[model], tcode, ctrl_code, X0, P, tc, lin, maneuver.time,
-                         maneuver.table, float(dt), nsub, nout, cp, lim, out, xout, ev)
+                         maneuver.table, float(dt), nsub, nout, cp, lim, out, xout, ev, mt,
+                         run_dec)
 
         run(CP)
         iters = _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehicles,
-                                       model, statics)
+                                       model, statics, run_dec)
         if iters:
             meta["preview_passes"] = iters
-    res = BatchResult(_make_result(model, out[b], xout[b], ev[b], dict(meta, run=b),
-                                   vehicles[b].name) for b in range(nb))
+    res = BatchResult(_make_result(model, out[b], xout[b], ev[b], mt[b], dict(meta, run=b),
+                                   vehicles[b].name, dec) for b in range(nb))
     return res if batch else res[0]
 
 
-def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout):
+def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout, dec):
     """Deterministic preview table (nout, 8) = [road velocities, M_x, M_y, theta_d, phi_d] from
-    the signals of the previous pass; rows after an early stop hold the last valid sample."""
+    the signals of the previous pass (logged every ``dec`` samples, interpolated); rows after an
+    early stop hold the last valid sample."""
     t = np.arange(nout) * dt
     tab = np.zeros((nout, 8))
     road = np.column_stack([np.interp(t, maneuver.time, maneuver.table[:, IN_ROAD + i])
                             for i in range(4)])
     tab[:-1, :4] = np.diff(road, axis=0) / dt
-    n = max(int(n_valid), 1)
-    mx = out_b[:n, S.INDEX["roll_moment"]]
-    my = out_b[:n, S.INDEX["pitch_moment"]]
-    mx = np.concatenate([mx, np.full(nout - n, mx[-1])])
-    my = np.concatenate([my, np.full(nout - n, my[-1])])
+    n = max((int(n_valid) - 1) // dec + 1, 1)
+    t_rec = np.arange(n) * dec * dt
+    mx = np.interp(t, t_rec, out_b[:n, S.INDEX["roll_moment"]])
+    my = np.interp(t, t_rec, out_b[:n, S.INDEX["pitch_moment"]])
     mx = amc.smooth(mx, dt)
     my = amc.smooth(my, dt)
     tab[:, 4] = mx
@@ -282,7 +301,7 @@ def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout):
 
 
 def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehicles, model,
-                           statics):
+                           statics, dec):
     """Iterate passes of the maneuver so that the AMC previews the disturbances it will meet
     (section 3.2.2): pass 1 holds the current value, later passes use the moments of the pass
     before, until they change by less than ``tolerance`` x their peak. Returns the pass count."""
@@ -292,7 +311,7 @@ def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehi
     prev_tables = None
     passes = 1
     for _ in range(amc0.iterations):
-        tables = [_preview_table(a, v, out[b], ev[b, KN.E_NVALID], maneuver, dt, nout)
+        tables = [_preview_table(a, v, out[b], ev[b, KN.E_NVALID], maneuver, dt, nout, dec)
                   if a is not None else None for b, (a, v) in enumerate(zip(amcs, vehicles,
                                                                             strict=True))]
         if prev_tables is not None:
@@ -325,10 +344,21 @@ def _attitude(amc, vehicle, mx, my):
                             math.degrees(amc.pitch_limit))
 
 
-def _make_result(model, out, xout, ev, meta, vname) -> SimResult:
-    n = int(ev[KN.E_NVALID])
+def _make_result(model, out, xout, ev, mt, meta, vname, dec) -> SimResult:
+    nsim = int(ev[KN.E_NVALID])
     names = S.MODEL_SIGNALS[model]
-    signals = {nm: out[:n, S.INDEX[nm]].copy() for nm in names}
+    if dec > 0:
+        n = (nsim - 1) // dec + 1
+        signals = {nm: out[:n, S.INDEX[nm]].copy() for nm in names}
+        states = xout[:n].copy()
+    else:
+        signals = {nm: np.empty(0) for nm in names}
+        states = np.empty((0, xout.shape[-1]))
+    metrics = {}
+    if np.all(np.isfinite(mt[: KN.MT_COUNT])) or mt[KN.MT_COUNT] > 0:
+        metrics = {k: float(v) for k, v in zip(KN.METRIC_NAMES, mt, strict=True)}
+        cnt = max(metrics["count"], 1.0)
+        metrics["beta_rms"] = float(np.sqrt(metrics.pop("sum_beta2") / cnt))
     events = []
     kind = int(ev[KN.E_KIND])
     if kind != KN.EV_NONE:
@@ -341,4 +371,5 @@ def _make_result(model, out, xout, ev, meta, vname) -> SimResult:
             vals["corner"] = S.CORNERS[int(ev[KN.E_VALUE])]
         events.append(Event(float(ev[KN.E_TIME]), KN.EVENT_KINDS[kind], vals))
     meta["vehicle"] = vname
-    return SimResult(signals, xout[:n].copy(), _STATE_NAMES[model], events, meta)
+    meta["log"] = "metrics" if dec == 0 else ("full" if dec == 1 else f"every {dec}")
+    return SimResult(signals, states, _STATE_NAMES[model], events, meta, metrics)
