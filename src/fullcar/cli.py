@@ -34,6 +34,9 @@ def _cmd_list(args) -> int:
 
     print("vehicles:   " + ", ".join(PRESETS) + "  (or a .toml file)")
     print("maneuvers:  " + ", ".join(NAMES) + ", step, ramp, sine, lane-change, straight")
+    from .report.experiments import EXPERIMENTS
+
+    print("experiments: " + ", ".join(EXPERIMENTS) + "  (fullcar reproduce --only NAME)")
     print("models:")
     for k, v in MODEL_DOCS.items():
         print(f"  {k:8s} {v}")
@@ -125,6 +128,62 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _grid(text: str):
+    try:
+        a, b = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise CLIError(f"--grid must look like 41x41, got '{text}'") from None
+    if a < 2 or b < 2 or a * b > 250_000:
+        raise CLIError(f"--grid {text}: each side >= 2 and at most 250,000 points")
+    return a, b
+
+
+def _cmd_reproduce(args) -> int:
+    from .report import EXPERIMENTS, reproduce
+
+    if args.only:
+        bad = [n for n in args.only if n not in EXPERIMENTS]
+        if bad:
+            raise CLIError(f"unknown experiment(s) {', '.join(bad)}; valid: "
+                           f"{', '.join(EXPERIMENTS)}")
+    out = _prepare_out(args.out, args.force)
+    summary = reproduce(out, only=args.only, quick=args.quick, grid=_grid(args.grid),
+                        log=lambda m: print(m, flush=True))
+    print(f"wrote {out / 'index.html'} and {out / 'metrics.json'} in {summary['wall_s']:.1f} s")
+    if summary["failed"]:
+        print(f"failed experiments: {', '.join(summary['failed'])}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_stability(args) -> int:
+    from . import vehicle
+    from .analysis import StabilityCriterion, stability_map
+    from .plotting import plot_stability_map
+
+    out = _prepare_out(args.out, args.force)
+    car = vehicle(args.vehicle)
+    crit = StabilityCriterion(time_limit=args.time_limit)
+    control = None if args.control in (None, "none") else args.control
+
+    def bar(done, total):
+        n = int(30 * done / total)
+        print(f"\r[{'#' * n}{'.' * (30 - n)}] {done}/{total} runs", end="", file=sys.stderr,
+              flush=True)
+
+    sm = stability_map(car, control=control, speed_kph=args.speed_kph, grid=_grid(args.grid),
+                       criterion=crit, progress=bar, chunk=256)
+    print(file=sys.stderr)
+    stem = f"stability_{(args.control or 'none').replace('+', '_')}"
+    plot_stability_map(sm, out / f"{stem}.png")
+    summary = {"vehicle": car.name, "control": args.control or "none",
+               "speed_kph": args.speed_kph, "grid": list(_grid(args.grid)),
+               "stable_fraction": sm.stable_fraction, "time_limit_s": crit.time_limit}
+    (out / f"{stem}.json").write_text(json.dumps(summary, indent=2))
+    print(f"stable fraction {sm.stable_fraction:.3f}; wrote {out / stem}.png, .json")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fullcar", description="14-DOF vehicle dynamics with "
                                 "integrated ESC and attitude motion control")
@@ -152,6 +211,25 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True, help="output folder")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser("reproduce", help="run every experiment of thesis section 4 into a report")
+    s.add_argument("--out", required=True, help="output folder (index.html, metrics.json, ...)")
+    s.add_argument("--only", nargs="+", metavar="NAME", help="run only these experiments")
+    s.add_argument("--quick", action="store_true", help="shortened maneuvers and a small grid")
+    s.add_argument("--grid", default="41x41", help="stability-map grid, yaw rates x lateral "
+                   "velocities (default 41x41)")
+    s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.set_defaults(func=_cmd_reproduce)
+
+    s = sub.add_parser("stability-map", help="phase-portrait stability test (section 4.5)")
+    s.add_argument("--vehicle", default="oversteer")
+    s.add_argument("--control", default=None, help="none, esc, amc, esc+amc, ...")
+    s.add_argument("--speed-kph", type=float, default=50.0)
+    s.add_argument("--grid", default="41x41")
+    s.add_argument("--time-limit", type=float, default=2.5, help="s")
+    s.add_argument("--out", required=True)
+    s.add_argument("--force", action="store_true")
+    s.set_defaults(func=_cmd_stability)
     return p
 
 

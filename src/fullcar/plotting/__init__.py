@@ -143,3 +143,46 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
     ax.legend(fontsize=7)
     save(fig, "tire_combined_envelope.png")
     return paths
+
+
+def plot_stability_map(smap, path, *, title: str = ""):
+    """Phase portrait of a :class:`fullcar.analysis.StabilityMap`: decimated trajectories in the
+    (lateral velocity, yaw rate) plane and the initial points, o stable and x unstable."""
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    R, V = np.meshgrid(smap.yaw_rates, smap.lateral_velocities, indexing="ij")
+    flat_ok = smap.stable.ravel()
+    for (v, r), ok in zip(smap.trajectories, flat_ok, strict=True):
+        ax.plot(v, np.degrees(r), color="tab:blue" if ok else "tab:red", lw=0.4, alpha=0.35)
+    ax.scatter(V.ravel()[flat_ok], np.degrees(R.ravel()[flat_ok]), marker="o", s=14,
+               facecolors="none", edgecolors="tab:blue", label="stable")
+    ax.scatter(V.ravel()[~flat_ok], np.degrees(R.ravel()[~flat_ok]), marker="x", s=14,
+               color="tab:red", label="unstable")
+    ax.set_xlim(smap.lateral_velocities.min() * 1.1, smap.lateral_velocities.max() * 1.1)
+    yr = np.degrees(smap.yaw_rates)
+    ax.set_ylim(yr.min() * 1.1, yr.max() * 1.1)
+    ax.set_xlabel("lateral velocity v [m/s]")
+    ax.set_ylabel("yaw rate [deg/s]")
+    ax.set_title(title or f"stability map, {smap.control}: {100 * smap.stable_fraction:.0f} % "
+                 "stable")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def bar_metrics(values: dict, path, *, title: str, ylabel: str):
+    """A labelled bar chart of one metric per configuration."""
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    names = list(values)
+    ax.bar(names, [values[n] for n in names], color="tab:blue")
+    for i, n in enumerate(names):
+        ax.text(i, values[n], f"{values[n]:.3g}", ha="center", va="bottom", fontsize=8)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

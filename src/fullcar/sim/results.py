@@ -53,7 +53,7 @@ class SimResult:
     @property
     def units(self) -> dict[str, str]:
         """Unit of every signal."""
-        return {n: S.UNITS[n] for n in self.signals}
+        return {n: S.UNITS.get(n, "rad" if n.endswith("angle") else "") for n in self.signals}
 
     @property
     def ok(self) -> bool:
