@@ -11,11 +11,11 @@ from .layout import P_CA, P_CRR, P_CT, P_FRICTION, P_FZS, P_MAXBRAKE, P_MAXDRIVE
 
 
 @njit(cache=True)
-def corner_forces(i, tire, u, v, r, xi, yi, delta, fz, radius, omega, mu_road, p, tc):
+def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc):
     """Slip and tire forces of corner ``i``.
 
     Corner velocity in the yaw frame (u - r y_i, v + r x_i) is rotated into the wheel frame by
-    the steer angle ``delta`` (rad). Slip ratio (eq. 28) and slip angle (eq. 29, ISO sign: alpha =
+    the steer angle delta, given as cd = cos(delta), sd = sin(delta). Slip ratio (eq. 28) and slip angle (eq. 29, ISO sign: alpha =
     delta - atan(v_i/u_i) for forward motion) use max(|u_w|, v_low) as denominator, which
     regularises the slips at standstill (docs/models.md). Combined-slip inputs follow eq. (45).
 
@@ -24,8 +24,6 @@ def corner_forces(i, tire, u, v, r, xi, yi, delta, fz, radius, omega, mu_road, p
     """
     ui = u - r * yi
     vi = v + r * xi
-    cd = math.cos(delta)
-    sd = math.sin(delta)
     uw = ui * cd + vi * sd
     vw = -ui * sd + vi * cd
     vlow = p[P_VLOW]

@@ -111,6 +111,8 @@ def rhs14(x, s, p, tire, tc, dx, aux):
     cth = math.cos(th)
     sth = math.sin(th)
     delta = s[S_STEER]
+    cdel = math.cos(delta)
+    sdel = math.sin(delta)
 
     sum_fxg = 0.0
     sum_fyg = 0.0
@@ -124,10 +126,11 @@ def rhs14(x, s, p, tire, tc, dx, aux):
         xt = x[XT + i]
         fz = p[P_KT + i] * xt if xt > 0.0 else 0.0
         radius = p[P_RO] - (xt if xt > 0.0 else 0.0)
-        d_i = delta if i < 2 else 0.0
+        cd_i = cdel if i < 2 else 1.0
+        sd_i = sdel if i < 2 else 0.0
         om = x[OMEGA + i]
         fx, fy, fxg, fyg, alpha, kappa = corner_forces(
-            i, tire, u, v, r, xi, yi, d_i, fz, radius, om, s[S_MU + i], p, tc
+            i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
         )
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)

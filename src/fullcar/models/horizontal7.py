@@ -68,6 +68,8 @@ def rhs7h(x, s, p, tire, tc, dx, aux):
     v = x[H_V]
     r = x[H_YAW_RATE]
     delta = s[S_STEER]
+    cdel = math.cos(delta)
+    sdel = math.sin(delta)
     sum_fxg = 0.0
     sum_fyg = 0.0
     mz = 0.0
@@ -77,9 +79,10 @@ def rhs7h(x, s, p, tire, tc, dx, aux):
         fz = p[P_FZS + i]
         radius = p[P_RO] - p[P_XT0 + i]
         om = x[H_OMEGA + i]
-        d_i = delta if i < 2 else 0.0
+        cd_i = cdel if i < 2 else 1.0
+        sd_i = sdel if i < 2 else 0.0
         fx, fy, fxg, fyg, alpha, kappa = corner_forces(
-            i, tire, u, v, r, xi, yi, d_i, fz, radius, om, s[S_MU + i], p, tc
+            i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
         )
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[H_OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (5)

@@ -59,6 +59,11 @@ from ..models.layout import (
     N_AUX,
     N_STAGE,
     OMEGA,
+    P_CT,
+    P_FZS,
+    P_JW,
+    P_KT,
+    P_RO,
     P_VLOW,
     PITCH,
     PITCH_RATE,
@@ -83,6 +88,7 @@ from ..models.layout import (
     W,
 )
 from ..models.vertical7 import rhs7v
+from ..tires.kernels import TIRE_LINEAR, pacejka_x_bcd
 from .signals import (
     G_ALPHA,
     G_AX,
@@ -302,23 +308,43 @@ def _accumulate(k, row, mt):
 
 
 @njit(cache=True)
-def auto_substeps(dt, x, model, p, limits):
+def auto_substeps(dt, x, model, tire, p, tc, limits):
     """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
 
-    The stiffest mode of the horizontal models is the wheel spin against the slip stiffness:
-    lambda ~ C_max r_o^2 / (J_w max(u_min, v_low)). It is stiff only at low speed, so the count
-    is scheduled on the current speed (docs/models.md).
+    The stiffest mode of the horizontal models is the wheel spin against the tire's slip
+    stiffness: lambda ~ C(F_z) r_o^2 / (J_w max(u_min, v_low)), with C the slip stiffness at the
+    largest current tire load (times 1.25 for the loads reached within the sample; the magic
+    formula is steepest at zero slip). It is stiff only at low speed and high load, so the count
+    is scheduled on the current state (docs/models.md). The wheel-hop rate adds LIM_RATE0.
     """
     if model == MODEL_7V:
-        u_min = 1e9
-    elif model == MODEL_14:
+        return max(1, int(math.ceil(dt * limits[LIM_RATE0] / limits[LIM_STAB])))
+    if model == MODEL_14:
         u_min = abs(x[U]) - abs(x[YAW_RATE]) * 1.0
+        fz = 0.0
+        for i in range(4):
+            f = p[P_KT + i] * x[XT + i]
+            if f > fz:
+                fz = f
     else:
         u_min = abs(x[H_U]) - abs(x[H_YAW_RATE]) * 1.0
+        fz = 0.0
+        for i in range(4):
+            if p[P_FZS + i] > fz:
+                fz = p[P_FZS + i]
     vlow = p[P_VLOW]
     if not (u_min > vlow):
         u_min = vlow
-    lam = limits[LIM_SPIN_COEF] / u_min + limits[LIM_RATE0]
+    fz *= 1.25
+    if tire == TIRE_LINEAR:
+        c = 0.0
+        for i in range(4):
+            ci = p[P_CT + i] * fz / p[P_FZS + i]
+            if ci > c:
+                c = ci
+    else:
+        c = pacejka_x_bcd(fz, tc)[2] * 100.0
+    lam = c * p[P_RO] * p[P_RO] / p[P_JW] / u_min + limits[LIM_RATE0]
     n = int(math.ceil(dt * lam / limits[LIM_STAB]))
     if n < 1:
         n = 1
@@ -411,7 +437,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             break
         ns = nsub
         if ns <= 0:
-            ns = auto_substeps(dt, x, model, p, limits)
+            ns = auto_substeps(dt, x, model, tire, p, tc, limits)
         h = dt / ns
         for jsub in range(ns):
             ts = t + jsub * h

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -17,15 +18,23 @@ _LONG_KEYS = ("C", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8")
 _LAT_KEYS = ("C", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8", "a9", "a10", "a11", "a12")
 
 
+@functools.lru_cache(maxsize=1)
+def _default_coefficients() -> np.ndarray:
+    text = resources.files("fullcar.tires").joinpath("data/pacejka89.toml").read_text()
+    c = _parse_coefficients(text, "pacejka89.toml")
+    c.flags.writeable = False
+    return c
+
+
 def load_pacejka_coefficients(path: str | Path | None = None) -> np.ndarray:
     """Coefficient array (layout of :mod:`.kernels`) from a TOML file; default: the classic
     Bakker-Nyborg-Pacejka 1987 set shipped in ``fullcar/tires/data/pacejka89.toml``."""
     if path is None:
-        text = resources.files("fullcar.tires").joinpath("data/pacejka89.toml").read_text()
-        src = "pacejka89.toml"
-    else:
-        text = Path(path).read_text()
-        src = str(path)
+        return _default_coefficients().copy()
+    return _parse_coefficients(Path(path).read_text(), str(path))
+
+
+def _parse_coefficients(text: str, src: str) -> np.ndarray:
     data = tomllib.loads(text)
     out = np.zeros(K.N_COEFFS)
     for table, keys, off in (("longitudinal", _LONG_KEYS, 0), ("lateral", _LAT_KEYS, K.PY_OFFSET)):
