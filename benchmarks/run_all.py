@@ -1,47 +1,122 @@
-"""Speed benchmarks (not tests): run with `make bench`. Prints figures for this machine."""
+"""Speed benchmarks (not tests): `make bench`. Prints every figure of docs/performance.md for
+this machine. Takes a few minutes on 2 cores."""
 
 from __future__ import annotations
 
 import os
+import resource
+import subprocess
+import sys
+import tempfile
 import time
 
+import numba
 import numpy as np
 
 import fullcar
 from fullcar import maneuvers as M
+from fullcar.analysis import stability_map
 
 
-def _best(fn, n=5):
-    best = float("inf")
+def best(fn, n=5):
+    b = float("inf")
     for _ in range(n):
         t = time.perf_counter()
         fn()
-        best = min(best, time.perf_counter() - t)
-    return best
+        b = min(b, time.perf_counter() - t)
+    return b
+
+
+def line(label, value):
+    print(f"  {label:<62s} {value}")
 
 
 def main() -> None:
-    print(f"fullcar {fullcar.__version__} benchmarks, {os.cpu_count()} cores")
+    print(f"fullcar {fullcar.__version__} benchmarks: {os.cpu_count()} cores, numba "
+          f"{numba.__version__}, threads {numba.get_num_threads()}")
     car = fullcar.vehicle("oversteer")
     man = M.sine_steer(speed_kph=80, amplitude_deg=2, frequency_hz=0.5, duration=10.0)
+
+    print("\n1. one 10 s maneuver (sine steer 2 deg 0.5 Hz, 80 km/h, dt 5 ms, warm, full log)")
     for tire in ("linear", "pacejka", "combined"):
-        fullcar.simulate(car, man, tire=tire)  # compile / load cache
-        t = _best(lambda tire=tire: fullcar.simulate(car, man, tire=tire))
-        r = fullcar.simulate(car, man, tire=tire, dt=0.005, substeps=3)
-        steps = (r.time.size - 1) * 3
-        t3 = _best(lambda tire=tire: fullcar.simulate(car, man, tire=tire, substeps=3))
-        print(f"14-DOF {tire:8s} 10 s at 80 km/h: {t * 1e3:7.2f} ms (real-time x{10 / t:,.0f}); "
-              f"{t3 / steps * 1e6:.2f} us per RK4 step (incl. logging)")
-    inis = [{"yaw_rate": w} for w in np.linspace(-0.5, 0.5, 100)]
-    fullcar.simulate(car, man, tire="combined", initial=inis[:2])
-    t = _best(lambda: fullcar.simulate(car, man, tire="combined", initial=inis), n=2)
-    print(f"batch of 100 x 10 s, combined: {t:.3f} s ({1000 / t:,.0f} vehicle-s per wall-s)")
+        for ctrl in (None, "esc", "esc-cv", "esc-tv", "amc", "esc+amc"):
+            if tire != "combined" and ctrl not in (None, "esc+amc"):
+                continue
+            fullcar.simulate(car, man, tire=tire, control=ctrl)
+            t = best(lambda tire=tire, ctrl=ctrl: fullcar.simulate(car, man, tire=tire,
+                                                                  control=ctrl), n=3)
+            line(f"14-DOF, {tire}, control {ctrl or 'none'}",
+                 f"{t * 1e3:8.2f} ms  (real-time x{10 / t:,.0f})")
+    r = fullcar.simulate(car, man, tire="combined", substeps=4)
+    nsteps = (r.time.size - 1) * 4
+    t = best(lambda: fullcar.simulate(car, man, tire="combined", substeps=4, log="metrics"))
+    line("us per RK4 step (combined, no controller, metrics only)", f"{t / nsteps * 1e6:8.2f} us")
+    line("deterministic AMC passes (esc+amc)",
+         f"{fullcar.simulate(car, man, tire='combined', control='esc+amc').meta['preview_passes']}")
+
+    print("\n2. batch scaling (combined tires, ESC, 10 s, metrics only)")
+    base = None
+    for nb in (1, 100, 1681, 10000):
+        inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, nb)]
+        t0 = time.perf_counter()
+        fullcar.simulate(car, man, tire="combined", control="esc", initial=inis, log="metrics")
+        t = time.perf_counter() - t0
+        base = base or t
+        line(f"{nb:6d} runs", f"{t:8.3f} s  {nb * 10 / t:10,.0f} vehicle-s/s  "
+             f"({t / nb * 1e3:.2f} ms per run)")
+    inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, 400)]
+    times = {}
+    for nt in (1, 2):
+        if nt > numba.config.NUMBA_NUM_THREADS:
+            continue
+        numba.set_num_threads(nt)
+        times[nt] = best(lambda: fullcar.simulate(car, man, tire="combined", control="esc",
+                                                  initial=inis, log="metrics"), n=2)
+        line(f"400 runs with {nt} thread(s)", f"{times[nt]:8.3f} s")
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    if 2 in times:
+        line("parallel efficiency 1 -> 2 threads", f"{times[1] / (2 * times[2]) * 100:7.1f} %")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    line("peak resident memory so far (incl. 10,000-run metrics batch)", f"{rss:8.0f} MB")
+
+    print("\n3. stability map 41 x 41 at 50 km/h, 2.5 s per run")
+    for ctrl in (None, "esc+amc"):
+        t0 = time.perf_counter()
+        sm = stability_map(car, control=ctrl, grid=(41, 41))
+        t = time.perf_counter() - t0
+        line(f"control {ctrl or 'none'}: {100 * sm.stable_fraction:.0f} % stable",
+             f"{t:8.2f} s  ({1681 * 2.5 / t:,.0f} vehicle-s/s)")
+
+    print("\n4. solve_ivp on the same right-hand side (2 s of the maneuver, combined)")
+    t_ivp = best(lambda: fullcar.simulate(car, man, tire="combined", method="RK45",
+                                          duration=2.0), n=1)
+    t_rk4 = best(lambda: fullcar.simulate(car, man, tire="combined", duration=2.0))
+    line("solve_ivp RK45 (rtol 1e-9)", f"{t_ivp:8.3f} s")
+    line("compiled RK4", f"{t_rk4 * 1e3:8.2f} ms  (ratio {t_ivp / t_rk4:,.0f}x)")
+
+    print("\n5. start-up")
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        code = ("import time; t=time.perf_counter(); import fullcar; "
+                "m=fullcar.maneuvers.get('integrated'); "
+                "fullcar.simulate(fullcar.vehicle('oversteer'), m, control='esc+amc', "
+                "tire='combined'); print(time.perf_counter()-t)")
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True)
+        line("cold start: import + compile + first ESC+AMC run (empty cache)",
+             f"{float(out.stdout):8.1f} s")
+    with tempfile.TemporaryDirectory() as d:
+        cmd = [sys.executable, "-m", "fullcar.cli", "run", "--maneuver", "s-turn", "--control",
+               "esc", "--out", d, "--force"]
+        subprocess.run(cmd, capture_output=True, check=True)
+        t0 = time.perf_counter()
+        subprocess.run(cmd, capture_output=True, check=True)
+        line("warm `fullcar run` (process start to files written)",
+             f"{time.perf_counter() - t0:8.2f} s")
     t0 = time.perf_counter()
-    fullcar.simulate(car, man, tire="combined", method="RK45", duration=2.0)
-    t_ivp = time.perf_counter() - t0
-    t_rk4 = _best(lambda: fullcar.simulate(car, man, tire="combined", duration=2.0))
-    print(f"same 2 s maneuver through solve_ivp(RK45): {t_ivp:.2f} s vs compiled RK4 "
-          f"{t_rk4 * 1e3:.2f} ms: ratio {t_ivp / t_rk4:,.0f}x")
+    subprocess.run([sys.executable, "-m", "fullcar.cli", "--help"], capture_output=True,
+                   check=True)
+    line("`fullcar --help`", f"{time.perf_counter() - t0:8.2f} s")
 
 
 if __name__ == "__main__":

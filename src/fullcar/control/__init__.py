@@ -51,8 +51,12 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
     code = K.CTRL_NONE
     names: list[str] = []
     amcs = []
+    by_vehicle: dict = {}
     for b, v in enumerate(vehicles):
-        ctrls = _controllers_for(control, v)
+        # one set of controller objects (and so one design) per distinct vehicle
+        if id(v) not in by_vehicle:
+            by_vehicle[id(v)] = _controllers_for(control, v)
+        ctrls = by_vehicle[id(v)]
         block = np.zeros(K.N_CE)
         extra = np.zeros(0)
         code = K.CTRL_NONE

@@ -131,7 +131,7 @@ class AMC:
     def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
                  preview_time: float = 0.3, roll_limit_deg: float = 20.0,
                  pitch_limit_deg: float = 10.0, max_force: float | None = None,
-                 discretization: str = "euler", iterations: int = 5, tolerance: float = 0.02,
+                 discretization: str = "euler", iterations: int = 3, tolerance: float = 0.02,
                  moment_filter_hz: float = 2.0):
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
@@ -181,6 +181,13 @@ class AMC:
         """Discrete design at sample period ``dt`` (s): matrices of eqs. (69), (73), the Riccati
         solution P (eq. 75), gains K1 (x), K3 (w), K4 (b_R), the closed loop A1 + B1 K1 and the
         preview gains F_j (4 x 8 each, on z = [w, theta_d, phi_d]) with the tail gain."""
+        cache = self.__dict__.setdefault("_designs", {})
+        if dt in cache:
+            return cache[dt]
+        cache[dt] = d = self._design(dt)
+        return d
+
+    def _design(self, dt: float) -> dict:
         A, B, D = linear_matrices(self.vehicle)
         A1f, B1f, D1f = discretize(A, B, D, dt, self.discretization)
         Qf, R, N1f, N2f, M1, M2 = cost_matrices(A, B, D, self.weights.rho())
@@ -231,8 +238,8 @@ class AMC:
                              f"maneuver ({maneuver.duration:g} s)")
         d = self.design(dt)
         npv = d["np"]
-        tab = np.zeros((0, K.N_Z)) if table is None else np.asarray(table, dtype=float)
-        n = K.CA_F - K.CA_BASE + (npv + 1) * 4 * K.N_Z + tab.size
+        ff = np.zeros((0, K.N_TAB)) if table is None else self.feedforward_table(table, dt)
+        n = K.CA_TAB - K.CA_BASE + ff.size
         out = np.zeros(n)
         o = -K.CA_BASE
         mode_code = PREVIEW_MODES[self.preview] if mode is None else mode
@@ -246,17 +253,33 @@ class AMC:
         out[o + K.CA_ROLL_LIM] = self.roll_limit
         out[o + K.CA_PITCH_LIM] = self.pitch_limit
         out[o + K.CA_FMAX] = self.max_force
-        out[o + K.CA_NTAB] = tab.shape[0]
+        out[o + K.CA_NTAB] = ff.shape[0]
         out[o + K.CA_ALPHA] = self.filter_alpha(dt)
         if static is not None:
             out[o + K.CA_XS0 : o + K.CA_XS0 + 4] = static[0]
             out[o + K.CA_XT0 : o + K.CA_XT0 + 4] = static[1]
         out[o + K.CA_K : o + K.CA_K + 68] = d["K1"].ravel()
         out[o + K.CA_KW : o + K.CA_KW + 24] = d["K3"].ravel()
-        f0 = o + K.CA_F
-        out[f0 : f0 + d["F"].size] = d["F"].ravel()
-        out[f0 + d["F"].size :] = tab.ravel()
+        F = d["F"]
+        ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
+        out[o + K.CA_FSUM : o + K.CA_FSUM + 32] = F.sum(axis=0).ravel()
+        out[o + K.CA_FRATE : o + K.CA_FRATE + 32] = np.einsum("s,sij->ij", ahead, F).ravel()
+        out[o + K.CA_TAB :] = ff.ravel()
         return out
+
+    def feedforward_table(self, table, dt: float) -> np.ndarray:
+        """Per-sample preview feed-forward for known future disturbances, shape (n, 6):
+        u_ff(k) = sum_j F_j z(k+1+j) + F_tail z(k+Np) (4 columns, samples past the end hold the
+        last row), then theta_d(k) and phi_d(k) from the table (n, 8)."""
+        z = np.asarray(table, dtype=float)
+        d = self.design(dt)
+        F = d["F"]
+        npv = d["np"]
+        n = z.shape[0]
+        idx = np.minimum(np.arange(n)[:, None] + np.append(np.arange(1, npv + 1), npv)[None, :],
+                         n - 1)
+        u_ff = np.einsum("sij,ksj->ki", F, z[idx])
+        return np.column_stack([u_ff, z[:, 6], z[:, 7]])
 
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""
@@ -265,12 +288,8 @@ class AMC:
 
     def smooth(self, signal: np.ndarray, dt: float) -> np.ndarray:
         """Forward-backward (zero-lag) pass of the moment low-pass over a sampled signal."""
-        al = self.filter_alpha(dt)
-        y = np.asarray(signal, dtype=float).copy()
-        for rng in (range(1, y.size), range(y.size - 2, -1, -1)):
-            step = 1 if rng.step == 1 else -1
-            for i in rng:
-                y[i] = y[i - step] + al * (y[i] - y[i - step])
+        y = np.array(signal, dtype=float)
+        K.lowpass_zero_lag(y, self.filter_alpha(dt))
         return y
 
     def __repr__(self) -> str:
@@ -280,14 +299,14 @@ class AMC:
 
 def desired_attitude(vehicle, mx, my, roll_limit_deg=20.0, pitch_limit_deg=10.0):
     """Eq. (80) along arrays of moments (N m): (theta_d, phi_d) in rad, clipped."""
-    cp = np.zeros(K.CA_F + 1)
+    cp = np.zeros(K.CA_TAB + 1)
     cp[K.CA_MGHR] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_roll_axis
     cp[K.CA_MGHP] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_pitch_axis
     cp[K.CA_ROLL_LIM] = math.radians(roll_limit_deg)
     cp[K.CA_PITCH_LIM] = math.radians(pitch_limit_deg)
-    out = np.array([K.amc_desired(float(a), float(b), cp) for a, b in zip(np.ravel(mx),
-                                                                          np.ravel(my),
-                                                                          strict=True)])
-    return out[:, 0], out[:, 1]
-
-
+    mx = np.ascontiguousarray(np.ravel(mx), dtype=float)
+    my = np.ascontiguousarray(np.ravel(my), dtype=float)
+    th = np.empty_like(mx)
+    ph = np.empty_like(mx)
+    K.amc_desired_series(mx, my, cp, th, ph)
+    return th, ph

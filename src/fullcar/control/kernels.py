@@ -270,8 +270,11 @@ CA_XS0 = CA_BASE + 8  # 4, static suspension compression subtracted (eq. 88), m
 CA_XT0 = CA_BASE + 12  # 4, static tire compression subtracted (eq. 89), m
 CA_K = CA_BASE + 24  # (4, 17) state feedback K1
 CA_KW = CA_K + 68  # (4, 6) disturbance feedback K3
-CA_F = CA_KW + 24  # (np, 4, 8) preview gains, then the (4, 8) tail gain, then the table
+CA_FSUM = CA_KW + 24  # (4, 8) sum of the preview gains (hold: z held over the window)
+CA_FRATE = CA_FSUM + 32  # (4, 8) sum of (samples ahead) x gain (rate: z + ahead * rate)
+CA_TAB = CA_FRATE + 32  # deterministic table, (ntab, 6): feed-forward u_ff (4), theta_d, phi_d
 N_Z = 8  # preview vector z = [road velocities (4), M_x, M_y, theta_d, phi_d]
+N_TAB = 6
 
 CSA_INIT = 32
 CSA_PREV = 33  # 8, previous z (rate mode)
@@ -298,11 +301,12 @@ def amc_desired(mx, my, cp):
 def amc_step(k, row, s, cp, cs, cout):
     """LQ tracking with preview (eqs. 73-76, derivation in docs/amc.md):
     u = K1 x + K3 w + sum_j F_j z(k+1+j) + F_tail z(k+Np), clipped to the actuator limit.
+    With known future disturbances the preview sum is precomputed per sample (table); with held
+    or extrapolated ones it reduces to two 4 x 8 products, so a step costs O(4 x 17).
 
     x is the 17-state of eq. (13) measured from the plant, with the static suspension and tire
     compressions removed (eqs. 88-89); w = [road velocities, M_x, M_y] (eq. 71).
     """
-    npv = int(cp[CA_NP])
     ntab = int(cp[CA_NTAB])
     mode = int(cp[CA_MODE])
     x = np.empty(17)
@@ -331,11 +335,11 @@ def amc_step(k, row, s, cp, cs, cout):
     th_d, ph_d = amc_desired(z[4], z[5], cp)
     z[6] = th_d
     z[7] = ph_d
-    tab0 = CA_F + (npv + 1) * 4 * N_Z
-    if mode == AMC_DETERMINISTIC and ntab > 0:
-        kk = k if k < ntab else ntab - 1
-        th_d = cp[tab0 + kk * N_Z + 6]
-        ph_d = cp[tab0 + kk * N_Z + 7]
+    deterministic = mode == AMC_DETERMINISTIC and ntab > 0
+    kk = k if k < ntab else ntab - 1
+    if deterministic:
+        th_d = cp[CA_TAB + kk * N_TAB + 4]
+        ph_d = cp[CA_TAB + kk * N_TAB + 5]
         z[6] = th_d
         z[7] = ph_d
     if cs[CSA_INIT] == 0.0:
@@ -354,21 +358,14 @@ def amc_step(k, row, s, cp, cs, cout):
             acc += cp[CA_K + i * 17 + j] * x[j]
         for j in range(6):
             acc += cp[CA_KW + i * 6 + j] * z[j]
-        for step in range(npv + 1):
-            # preview sample k + 1 + step (the tail gain uses sample k + npv)
-            ahead = step + 1 if step < npv else npv
-            base = CA_F + (step * 4 + i) * N_Z
+        if deterministic:
+            # exact preview sum over the window, precomputed from the known future
+            acc += cp[CA_TAB + kk * N_TAB + i]
+        else:
             for j in range(N_Z):
-                if mode == AMC_DETERMINISTIC and ntab > 0:
-                    kk = k + ahead
-                    if kk >= ntab:
-                        kk = ntab - 1
-                    zj = cp[tab0 + kk * N_Z + j]
-                elif mode == AMC_RATE:
-                    zj = z[j] + ahead * rate[j]
-                else:
-                    zj = z[j]
-                acc += cp[base + j] * zj
+                acc += cp[CA_FSUM + i * N_Z + j] * z[j]
+                if mode == AMC_RATE:
+                    acc += cp[CA_FRATE + i * N_Z + j] * rate[j]
         fmax = cp[CA_FMAX]
         cout[O_FACT + i] = min(max(acc, -fmax), fmax)
     cout[O_ROLL_REF] = ph_d
@@ -383,3 +380,19 @@ def control_step(ctrl, k, t, dt, row, s, p, cp, cs, cout):
         esc_step(t, dt, row, cp, cs, cout)
     if ctrl & CTRL_AMC:
         amc_step(k, row, s, cp, cs, cout)
+
+
+@njit(cache=True)
+def amc_desired_series(mx, my, cp, th_out, ph_out):
+    """Eq. (80) along arrays of moments (N m) into th_out, ph_out (rad)."""
+    for i in range(mx.size):
+        th_out[i], ph_out[i] = amc_desired(mx[i], my[i], cp)
+
+
+@njit(cache=True)
+def lowpass_zero_lag(y, alpha):
+    """Forward then backward first-order low-pass with factor ``alpha`` (in place)."""
+    for i in range(1, y.size):
+        y[i] = y[i - 1] + alpha * (y[i] - y[i - 1])
+    for i in range(y.size - 2, -1, -1):
+        y[i] = y[i + 1] + alpha * (y[i] - y[i + 1])

@@ -46,6 +46,7 @@ _NX = {"14dof": N_STATE_14, "7dof-h": N_STATE_7H, "7dof-v": N_STATE_7V}
 _STATE_NAMES = {"14dof": STATE_NAMES_14, "7dof-h": STATE_NAMES_7H, "7dof-v": STATE_NAMES_7V}
 
 MAX_DT = 0.05
+_CHUNK = 512  # runs per chunk for metrics-only batches with controllers
 STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
 
 
@@ -179,6 +180,18 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     vehicles = vehicles * (nb // len(vehicles))
     inits = inits * (nb // len(inits))
 
+    if dec == 0 and nb > _CHUNK and method == "rk4" and control not in (None, "none"):
+        # metrics-only huge batches run in chunks so that the AMC's preview passes (which need
+        # logged moments) keep memory bounded
+        parts = BatchResult()
+        for a in range(0, nb, _CHUNK):
+            parts.extend(simulate(vehicles[a : a + _CHUNK], maneuver, model=model, tire=tire,
+                                  control=control, dt=dt, substeps=substeps, duration=duration,
+                                  method=method, initial=inits[a : a + _CHUNK], limits=limits,
+                                  slip_speed=slip_speed, tire_model=tire_model, log=log))
+        for i, r in enumerate(parts):
+            r.meta["run"] = i
+        return parts
     tm = tire_model or Pacejka89()
     tc = tm.coefficients
     tcode = TIRE_MODELS[tire]
@@ -308,33 +321,40 @@ def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehi
     if not any(a is not None and a.preview == "deterministic" for a in amcs):
         return 0
     amc0 = next(a for a in amcs if a is not None)
-    prev_tables = None
-    passes = 1
+    nb = len(amcs)
+    prev_tables: list = [None] * nb
+    done = [a is None for a in amcs]
+    passes = np.ones(nb, dtype=int)
+    current: list = [None] * nb  # the table each run was last simulated with
     for _ in range(amc0.iterations):
-        tables = [_preview_table(a, v, out[b], ev[b, KN.E_NVALID], maneuver, dt, nout, dec)
-                  if a is not None else None for b, (a, v) in enumerate(zip(amcs, vehicles,
-                                                                            strict=True))]
-        if prev_tables is not None:
-            # under-relaxed fixed-point iteration on the previewed moments
-            change = 0.0
-            for b, (t_new, t_old) in enumerate(zip(tables, prev_tables, strict=True)):
-                if t_new is None:
-                    continue
+        # each run iterates on its own, so a batch gives the same result as single runs
+        for b in range(nb):
+            if done[b]:
+                continue
+            t_new = _preview_table(amcs[b], vehicles[b], out[b], ev[b, KN.E_NVALID], maneuver,
+                                   dt, nout, dec)
+            t_old = prev_tables[b]
+            if t_old is not None:
                 peak = max(np.abs(t_new[:, 4:6]).max(), 1.0)
-                change = max(change, float(np.sqrt(np.mean((t_new[:, 4:6] - t_old[:, 4:6]) ** 2))
-                                     / peak))
-                mixed = 0.5 * (t_new + t_old)
-                vv = vehicles[b]
-                mixed[:, 6], mixed[:, 7] = _attitude(amcs[b], vv, mixed[:, 4], mixed[:, 5])
-                tables[b] = mixed
-            if change < amc0.tolerance:
-                break
-        prev_tables = tables
+                change = float(np.sqrt(np.mean((t_new[:, 4:6] - t_old[:, 4:6]) ** 2)) / peak)
+                mixed = 0.5 * (t_new + t_old)  # under-relaxed fixed-point iteration
+                mixed[:, 6], mixed[:, 7] = _attitude(amcs[b], vehicles[b], mixed[:, 4],
+                                                     mixed[:, 5])
+                t_new = mixed
+                if change < amc0.tolerance:
+                    done[b] = True
+                    continue
+            prev_tables[b] = t_new
+            current[b] = t_new
+            passes[b] += 1
+        if all(done) or all(c is None for c in current):
+            break
+        if not any(not d for d in done):
+            break
         _, cp, _, _ = resolve_control(control, vehicles, model=model, dt=dt, maneuver=maneuver,
-                                      statics=statics, tables=tables)
+                                      statics=statics, tables=current)
         run(cp)
-        passes += 1
-    return passes
+    return int(passes.max())
 
 
 def _attitude(amc, vehicle, mx, my):
