@@ -15,8 +15,9 @@ def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, 
     """Slip and tire forces of corner ``i``.
 
     Corner velocity in the yaw frame (u - r y_i, v + r x_i) is rotated into the wheel frame by
-    the steer angle delta, given as cd = cos(delta), sd = sin(delta). Slip ratio (eq. 28) and slip angle (eq. 29, ISO sign: alpha =
-    delta - atan(v_i/u_i) for forward motion) use max(|u_w|, v_low) as denominator, which
+    the steer angle delta, given as cd = cos(delta), sd = sin(delta). Slip ratio (eq. 28) and
+    slip angle (eq. 29, ISO sign: alpha = delta - atan(v_i/u_i) for forward motion) use
+    max(|u_w|, v_low) as denominator, which
     regularises the slips at standstill (docs/models.md). Combined-slip inputs follow eq. (45).
 
     Returns (fx, fy, fxg, fyg, alpha, kappa): wheel-frame forces, ground (yaw-frame) forces
