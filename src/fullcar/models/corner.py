@@ -7,7 +7,26 @@ import math
 from numba import njit
 
 from ..tires.kernels import tire_forces
-from .layout import P_CA, P_CRR, P_CT, P_FRICTION, P_FZS, P_MAXBRAKE, P_MAXDRIVE, P_RO, P_VLOW
+from .layout import (
+    A_ALPHA,
+    A_FACT,
+    A_FX,
+    A_FXG,
+    A_FY,
+    A_FYG,
+    A_FZ,
+    A_KAPPA,
+    A_TORQUE,
+    P_CA,
+    P_CRR,
+    P_CT,
+    P_FRICTION,
+    P_FZS,
+    P_MAXBRAKE,
+    P_MAXDRIVE,
+    P_RO,
+    P_VLOW,
+)
 
 
 @njit(cache=True)
@@ -66,3 +85,17 @@ def wheel_torque(cmd, omega, fz, radius, p):
     if p[P_CRR] > 0.0 and fz > 0.0:
         tau -= p[P_CRR] * fz * radius * s
     return tau
+
+
+@njit(cache=True, inline="always")
+def store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, fact):
+    """Write corner i's loads, forces, slips, torque and active force into the aux outputs."""
+    aux[A_FZ + i] = fz
+    aux[A_FX + i] = fx
+    aux[A_FY + i] = fy
+    aux[A_FXG + i] = fxg
+    aux[A_FYG + i] = fyg
+    aux[A_ALPHA + i] = alpha
+    aux[A_KAPPA + i] = kappa
+    aux[A_TORQUE + i] = tau
+    aux[A_FACT + i] = fact

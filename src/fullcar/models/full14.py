@@ -29,22 +29,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .corner import corner_forces, wheel_torque
+from .corner import corner_forces, store_corner, wheel_torque
 from .layout import (
-    A_ALPHA,
     A_AX,
     A_AY,
-    A_FACT,
-    A_FX,
-    A_FXG,
-    A_FY,
-    A_FYG,
-    A_FZ,
-    A_KAPPA,
     A_MX,
     A_MY,
     A_STEER,
-    A_TORQUE,
     OMEGA,
     P_BS,
     P_DRAG,
@@ -149,15 +140,7 @@ def rhs14(x, s, p, tire, tc, dx, aux):
         sum_fs += fs
         q_roll += fs * arm_r
         q_pitch += fs * arm_p
-        aux[A_FZ + i] = fz
-        aux[A_FX + i] = fx
-        aux[A_FY + i] = fy
-        aux[A_FXG + i] = fxg
-        aux[A_FYG + i] = fyg
-        aux[A_ALPHA + i] = alpha
-        aux[A_KAPPA + i] = kappa
-        aux[A_TORQUE + i] = tau
-        aux[A_FACT + i] = s[S_FACT + i]
+        store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, s[S_FACT + i])
 
     drag = -p[P_DRAG] * u * abs(u)
     mus_tot = p[P_MT] - m

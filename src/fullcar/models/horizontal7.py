@@ -14,22 +14,13 @@ import math
 
 from numba import njit
 
-from .corner import corner_forces, wheel_torque
+from .corner import corner_forces, store_corner, wheel_torque
 from .layout import (
-    A_ALPHA,
     A_AX,
     A_AY,
-    A_FACT,
-    A_FX,
-    A_FXG,
-    A_FY,
-    A_FYG,
-    A_FZ,
-    A_KAPPA,
     A_MX,
     A_MY,
     A_STEER,
-    A_TORQUE,
     H_OMEGA,
     H_U,
     H_V,
@@ -89,15 +80,7 @@ def rhs7h(x, s, p, tire, tc, dx, aux):
         sum_fxg += fxg
         sum_fyg += fyg
         mz += xi * fyg - yi * fxg  # eq. (3)
-        aux[A_FZ + i] = fz
-        aux[A_FX + i] = fx
-        aux[A_FY + i] = fy
-        aux[A_FXG + i] = fxg
-        aux[A_FYG + i] = fyg
-        aux[A_ALPHA + i] = alpha
-        aux[A_KAPPA + i] = kappa
-        aux[A_TORQUE + i] = tau
-        aux[A_FACT + i] = 0.0
+        store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, 0.0)
     mt = p[P_MT]
     sx = p[P_SX]
     sy = p[P_SY]

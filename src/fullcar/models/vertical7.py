@@ -14,21 +14,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .corner import store_corner
 from .layout import (
-    A_ALPHA,
     A_AX,
     A_AY,
-    A_FACT,
-    A_FX,
-    A_FXG,
-    A_FY,
-    A_FYG,
-    A_FZ,
-    A_KAPPA,
     A_MX,
     A_MY,
     A_STEER,
-    A_TORQUE,
     L_PITCH,
     L_PITCH_RATE,
     L_ROLL,
@@ -122,15 +114,8 @@ def rhs7v(x, s, p, lin, dx, aux):
         acc += lin[i, n + 8] * s[S_MX] + lin[i, n + 9] * s[S_MY]
         dx[i] = acc
     for i in range(4):
-        aux[A_FZ + i] = p[P_FZS + i] + p[P_KT + i] * x[L_ZT + i]
-        aux[A_FX + i] = 0.0
-        aux[A_FY + i] = 0.0
-        aux[A_FXG + i] = 0.0
-        aux[A_FYG + i] = 0.0
-        aux[A_ALPHA + i] = 0.0
-        aux[A_KAPPA + i] = 0.0
-        aux[A_TORQUE + i] = 0.0
-        aux[A_FACT + i] = s[S_FACT + i]
+        fz = p[P_FZS + i] + p[P_KT + i] * x[L_ZT + i]
+        store_corner(aux, i, fz, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s[S_FACT + i])
     aux[A_AX] = 0.0
     aux[A_AY] = 0.0
     aux[A_MX] = s[S_MX]
