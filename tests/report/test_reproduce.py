@@ -1,0 +1,162 @@
+"""`fullcar reproduce`: the integrated controller, a reduced full run, metrics keys, the page."""
+
+import http.server
+import json
+import os
+import shutil
+import socketserver
+import subprocess
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar import maneuvers as M
+from fullcar.cli import main
+
+REQUIRED = [
+    "tires.small.fy_fl_peak_N.linear", "tires.small.fy_fl_peak_N.pacejka",
+    "tires.large.fy_fl_peak_N.linear", "tires.large.fy_fl_peak_N.pacejka",
+    *[f"esc_s_turn.speed_final_kph.{k}" for k in ("passive", "esc", "esc-tv")],
+    *[f"esc_s_turn.yaw_rate_rms_error_deg_s.{k}" for k in ("passive", "esc", "esc-tv")],
+    *[f"amc_curve.fz_front_lr_diff_N_at_3s.{k}" for k in ("passive", "amc")],
+    *[f"amc_curve.fy_front_lr_diff_N_at_3s.{k}" for k in ("passive", "amc")],
+    *[f"integrated.beta_rms_deg.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
+    *[f"integrated.fy_rear_lr_diff_peak_N.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
+    *[f"integrated.tire_defl_front_lr_diff_mean_m.{k}" for k in ("passive", "esc", "amc",
+                                                                 "esc+amc")],
+    *[f"stability_map.stable_fraction.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
+    *[f"presets.understeer_gradient_deg_per_g.{k}" for k in ("oversteer", "understeer",
+                                                             "neutral")],
+]
+
+
+def test_integrated_controller_reduces_sideslip(oversteer):
+    m = M.get("integrated")
+    beta = {c: float(np.sqrt(np.mean(fullcar.simulate(oversteer, m, control=c)["beta"] ** 2)))
+            for c in ("none", "esc", "esc+amc")}
+    assert beta["esc+amc"] < beta["esc"] < beta["none"]
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    rc = main(["reproduce", "--out", str(out), "--quick", "--force"])
+    assert rc == 0
+    return out
+
+
+def _get(d, dotted):
+    for part in dotted.split("."):
+        d = d[part]
+    return d
+
+
+def test_metrics_json_has_every_key(report):
+    data = json.loads((report / "metrics.json").read_text())
+    for key in REQUIRED:
+        v = _get(data, key)
+        assert isinstance(v, float) and np.isfinite(v), key
+
+
+def test_report_files(report):
+    html = (report / "index.html").read_text()
+    for name in ("presets", "tires", "esc", "amc", "integrated", "stability"):
+        assert f"id='{name}'" in html
+    imgs = list(report.glob("fig*.png"))
+    assert len(imgs) >= 36  # Figs. 9-46 (Figs. 1-8 are schematics)
+    assert len(list(report.glob("*.csv"))) >= 10
+    assert "Verdict" in html and "failed" not in html.split("<h2>Summary")[1].split("</table>")[0]
+
+
+def test_unknown_experiment_and_existing_out(tmp_path, capsys):
+    assert main(["reproduce", "--out", str(tmp_path / "x"), "--only", "everything"]) == 2
+    assert "valid: presets" in capsys.readouterr().err
+    out = tmp_path / "full"
+    out.mkdir()
+    (out / "mine.txt").write_text("keep")
+    assert main(["reproduce", "--out", str(out), "--only", "presets"]) == 2
+    assert (out / "mine.txt").read_text() == "keep"
+
+
+def test_failed_experiment_is_reported(tmp_path, monkeypatch):
+    from fullcar.report import experiments
+
+    def boom(out, quick):
+        raise RuntimeError("deliberate")
+
+    monkeypatch.setitem(experiments.EXPERIMENTS, "tires", boom)
+    import fullcar.report as rep
+
+    monkeypatch.setitem(rep.EXPERIMENTS, "tires", boom)
+    rc = main(["reproduce", "--out", str(tmp_path / "r"), "--only", "presets", "tires"])
+    assert rc == 1
+    html = (tmp_path / "r" / "index.html").read_text()
+    assert "deliberate" in html and "presets" in html
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        p = shutil.which(name)
+        if p:
+            return p
+    if os.geteuid() == 0 and shutil.which("apt-get"):
+        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+        subprocess.run(["apt-get", "update", "-qq"], env=env, capture_output=True, timeout=600)
+        subprocess.run(["apt-get", "install", "-y", "-qq", "chromium"], env=env,
+                       capture_output=True, timeout=900)
+        return shutil.which("chromium")
+    return None
+
+
+CHECK = """<!DOCTYPE html><html><body><pre id="result">pending</pre>
+<iframe id="f" src="index.html" width="1200" height="800"></iframe>
+<script>
+const f = document.getElementById('f');
+f.onload = () => {
+  const d = f.contentDocument;
+  const imgs = Array.from(d.images);
+  const wait = () => {
+    if (!imgs.every(i => i.complete)) { setTimeout(wait, 50); return; }
+    const bad = imgs.filter(i => !(i.naturalWidth > 0)).map(i => i.src);
+    const table = d.getElementById('metrics');
+    document.getElementById('result').textContent = JSON.stringify({
+      n: imgs.length, bad: bad, metrics_rows: table ? table.rows.length : 0});
+  };
+  wait();
+};
+</script></body></html>"""
+
+
+def test_report_in_headless_chromium(report):
+    exe = _chromium()
+    if exe is None:
+        pytest.skip("no Chromium and no way to install it (needs root and apt-get)")
+    (report / "_check.html").write_text(CHECK)
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def __init__(self, *a, **k):
+            super().__init__(*a, directory=str(report), **k)
+
+        def log_message(self, *a):
+            pass
+
+    with socketserver.TCPServer(("127.0.0.1", 0), Quiet) as srv:
+        port = srv.server_address[1]
+        th = threading.Thread(target=srv.serve_forever, daemon=True)
+        th.start()
+        try:
+            cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                   "--no-first-run", "--disable-background-networking",
+                   "--disable-component-update", "--disable-sync",
+                   f"--user-data-dir={Path(report) / '_chrome'}", "--virtual-time-budget=20000",
+                   "--dump-dom", f"http://127.0.0.1:{port}/_check.html"]
+            dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
+        finally:
+            srv.shutdown()
+    start = dom.index('<pre id="result">') + len('<pre id="result">')
+    result = json.loads(dom[start : dom.index("</pre>", start)])
+    assert result["n"] >= 40 and result["bad"] == []
+    assert result["metrics_rows"] > 10
