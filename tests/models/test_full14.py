@@ -174,3 +174,45 @@ def test_heavier_damping_param_sweep(neutral):
     rs = fullcar.simulate(cars, m)
     assert len(rs) == 2
     assert np.abs(np.diff(rs[1]["roll"])).max() <= np.abs(np.diff(rs[0]["roll"])).max()
+
+
+def test_pitch_limit_event(neutral):
+    t = np.array([0.0, 0.5, 0.6, 3.0])
+    tq = np.zeros((4, 4))
+    tq[2:, :] = -600.0
+    m = M.from_table(t, np.zeros(4), torque_nm=tq, speed_kph=80)
+    r = fullcar.simulate(neutral, m, limits=fullcar.Limits(pitch=math.radians(0.5)))
+    assert [e.kind for e in r.events] == ["pitch_limit"]
+    assert r.events[0].values["angle_deg"] > 0.5
+
+
+def test_nan_state_stops_with_event(neutral):
+    """A non-finite state stops the run at once with an event naming the state."""
+    from fullcar.models.layout import N_STATE_14, U, pack_vehicle
+    from fullcar.sim import kernel as KN
+    from fullcar.sim import signals as S
+
+    m = M.straight(speed_kph=50, duration=1.0)
+    x0 = fullcar.simulate(neutral, m, duration=0.01).states[0].copy()
+    x0[U] = np.nan
+    nout = 11
+    out = np.empty((1, nout, S.N_SIG))
+    xout = np.empty((1, nout, N_STATE_14))
+    ev = np.empty((1, KN.N_EVENT))
+    mt = np.empty((1, KN.N_METRIC))
+    lim = np.array([1.0, 1.0, 0.5, 0.0, 80.0, 2.5])
+    KN.run_batch(KN.MODEL_14, 1, 0, x0[None], pack_vehicle(neutral)[None],
+                 fullcar.Pacejka89().coefficients, np.zeros((1, 1)), m.time, m.table, 0.005, 0,
+                 nout, np.zeros((1, 1)), lim, out, xout, ev, mt, 1)
+    assert ev[0, KN.E_KIND] == KN.EV_NAN and ev[0, KN.E_TIME] == 0.0
+    assert int(ev[0, KN.E_VALUE]) == U and ev[0, KN.E_NVALID] == 1
+
+
+def test_bad_initial_values_and_tire_coefficients(neutral):
+    m = M.straight(speed_kph=50, duration=1.0)
+    with pytest.raises(ValueError, match="initial lateral_velocity = nan"):
+        fullcar.simulate(neutral, m, initial={"lateral_velocity": float("nan")})
+    c = fullcar.Pacejka89().coefficients.copy()
+    c[0] = 0.0
+    with pytest.raises(ValueError, match="longitudinal C = 0.0 is out of range"):
+        fullcar.Pacejka89(c)

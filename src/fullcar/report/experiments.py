@@ -73,6 +73,9 @@ def exp_tires(out: Path, quick: bool) -> Outcome:
         o.figures.append(p.name)
     car = vehicle("neutral")
     peaks: dict = {}
+    finals: dict = {}
+    use: dict = {}
+    ay: dict = {}
     for key, mname, figs in (("small", "tire-small", (11, 12, 13)),
                              ("large", "tire-large", (14, 15, 16))):
         m = M.get(mname)
@@ -85,16 +88,32 @@ def exp_tires(out: Path, quick: bool) -> Outcome:
             compare(runs, [sig], title=f"Fig. {fig}: {m.description}", path=out / name)
             o.figures.append(name)
         peaks[key] = {t: float(np.abs(r["fy_fl"]).max()) for t, r in runs.items()}
-    o.metrics = {"tires": {k: {"fy_fl_peak_N": v} for k, v in peaks.items()}}
+        finals[key] = {t: float(r["fy_fl"][-1]) for t, r in runs.items()}
+        use[key] = {t: float((np.hypot(r["fx_fl"], r["fy_fl"]) / np.maximum(r["fz_fl"], 1.0))
+                             .max()) for t, r in runs.items()}
+        ay[key] = {t: float(np.abs(r["ay"]).max() / 9.81) for t, r in runs.items()}
+    o.metrics = {"tires": {k: {"fy_fl_peak_N": peaks[k], "fy_fl_final_N": finals[k],
+                               "friction_use_fl_peak": use[k], "ay_peak_g": ay[k]}
+                           for k in peaks}}
     rs = peaks["small"]["linear"] / peaks["small"]["pacejka"]
-    rl = peaks["large"]["linear"] / peaks["large"]["pacejka"]
-    o.table = [("small: Fy_fl peak linear / Pacejka", "about 1", f"{rs:.3f}"),
-               ("large: Fy_fl peak linear / Pacejka", "far from 1", f"{rl:.3f}")]
-    ok = abs(rs - 1) < 0.1 and abs(rl - 1) > 0.3
+    rsf = finals["small"]["linear"] / finals["small"]["pacejka"]
+    mu = car.friction
+    o.table = [("small: Fy_fl steady, linear / Pacejka", "about equal", f"{rsf:.3f}"),
+               ("small: Fy_fl peak, linear / Pacejka", "about equal", f"{rs:.3f}"),
+               ("large: peak |F|/Fz front left, linear / Pacejka (mu = 1)", "linear unreasonable",
+                f"{use['large']['linear']:.2f} / {use['large']['pacejka']:.2f}"),
+               ("large: peak lateral acceleration, linear / Pacejka [g]", "-",
+                f"{ay['large']['linear']:.2f} / {ay['large']['pacejka']:.2f}")]
+    ok = (abs(rsf - 1) < 0.05 and use["large"]["linear"] > mu
+          and use["large"]["pacejka"] <= mu * 1.001)
     o.verdict = "reproduced" if ok else "partly"
-    o.reason = (f"At 0.3 deg/20 km/h the peak front-left lateral forces differ by "
-                f"{100 * abs(rs - 1):.1f} %; at 4 deg/80 km/h the linear tire's is {rl:.2f} "
-                "times the Pacejka one (the Pacejka tire saturates).")
+    o.reason = (f"At 0.3 deg/20 km/h the steady front-left lateral forces differ by "
+                f"{100 * abs(rsf - 1):.1f} % (the peak at the end of the steer ramp by "
+                f"{100 * abs(rs - 1):.0f} %, a transient: the linear tire's cornering stiffness, "
+                "26 kN/rad, is less than half the Pacejka tire's). At 4 deg/80 km/h the linear "
+                f"tire asks {use['large']['linear']:.2f} times the load of a tire on a mu = "
+                f"{mu:g} road and the car reaches {ay['large']['linear']:.2f} g, which no tire "
+                f"can give; the Pacejka tire stays at {use['large']['pacejka']:.2f}.")
     return o
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import html
 import platform
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -38,7 +38,7 @@ def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
         "<h1>fullcar reproduction report</h1>",
         f"<p>Integrated Effect of Attitude Motion Control and Electronic Stability Control based "
         f"on 14-DOF Nonlinear Full Vehicle Model: every experiment of section 4, regenerated. "
-        f"fullcar {e(__version__)}, {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, "
+        f"fullcar {e(__version__)}, {datetime.now(UTC):%Y-%m-%d %H:%M} UTC, "
         f"Python {platform.python_version()}, wall time {wall_s:.1f} s"
         f"{' (quick mode: shortened maneuvers and grid)' if quick else ''}.</p>",
         "<h2>Summary</h2><table id='summary'><tr><th>experiment</th><th>verdict</th></tr>",

@@ -205,6 +205,11 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         if not (math.isfinite(sp) and sp >= 0):
             raise ValueError(f"initial speed = {sp!r} m/s must be >= 0")
         speeds.append(sp)
+        for key, lim in (("lateral_velocity", 50.0), ("yaw_rate", 50.0)):
+            val = float(ini.get(key, 0.0))
+            if not (math.isfinite(val) and abs(val) <= lim):
+                raise ValueError(f"initial {key} = {val!r} is out of range; allowed "
+                                 f"[-{lim:g}, {lim:g}]")
         X0[b] = initial_state(model, P[b], tcode, tc, speed=sp,
                               lateral_velocity=float(ini.get("lateral_velocity",
                                                              maneuver.lateral_velocity)),

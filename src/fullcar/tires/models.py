@@ -111,6 +111,12 @@ class Pacejka89:
             raise ValueError(f"coefficients must have shape ({K.N_COEFFS},), got {c.shape}")
         if not (math.isfinite(self.mu) and 0 < self.mu <= 3):
             raise ValueError(f"mu = {self.mu!r} is out of range; allowed (0, 3]")
+        for name, idx in (("longitudinal C", K.PX_C), ("lateral C", K.PY_C)):
+            if not (np.isfinite(c[idx]) and 0 < c[idx] < 2):
+                raise ValueError(f"Pacejka coefficient {name} = {float(c[idx])!r} is out of range; "
+                                 "allowed (0, 2) (shape factor)")
+        if not np.all(np.isfinite(c)):
+            raise ValueError("Pacejka coefficients must be finite")
         object.__setattr__(self, "coefficients", np.ascontiguousarray(c))
 
     @classmethod
