@@ -92,8 +92,6 @@ def _build_maneuver(args):
 
 
 def _cmd_run(args) -> int:
-    import numpy as np
-
     from . import simulate, vehicle
     from .plotting import plot_signals
 
@@ -117,14 +115,14 @@ def _cmd_run(args) -> int:
     summary = {"vehicle": car.name, "maneuver": m.name, **res.meta, **res.summary()}
     (out / f"{stem}.json").write_text(json.dumps(summary, indent=2, default=float))
     print(f"wrote {out / stem}.csv, .png, .json")
-    for k in ("speed_final", "yaw_rate_peak_abs", "beta_peak_abs"):
+    for k, unit in (("speed_final", "m/s"), ("yaw_rate_peak_abs", "rad/s"),
+                    ("beta_peak_abs", "rad"), ("roll_peak_abs", "rad")):
         if k in summary:
-            print(f"  {k}: {summary[k]:.4g}")
+            print(f"  {k}: {summary[k]:.4g} {unit}")
     if res.events:
         for e in res.events:
             print(f"run stopped: {e}", file=sys.stderr)
         return 3
-    _ = np
     return 0
 
 
