@@ -100,32 +100,27 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
         plt.close(fig)
         paths.append(p)
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for fz in loads:
-        (l1,) = ax.plot(kappa, pac.fx_pure(fz, kappa), label=f"Pacejka, Fz = {fz:,.0f} N")
-        ax.plot(kappa, lin.fx_pure(fz, kappa), "--", color=l1.get_color(),
-                label=f"linear, Fz = {fz:,.0f} N")
-    ax.set_xlabel("longitudinal slip ratio kappa [-]")
-    ax.set_ylabel("longitudinal force Fx [N]")
-    ax.set_ylim(-12000, 12000)
-    ax.set_title("Fig. 9: longitudinal force, linear vs Pacejka '89")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, "fig09_tire_fx.png")
-
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for fz in loads:
-        (l1,) = ax.plot(np.degrees(alpha), pac.fy_pure(fz, alpha),
-                        label=f"Pacejka, Fz = {fz:,.0f} N")
-        ax.plot(np.degrees(alpha), lin.fy_pure(fz, alpha), "--", color=l1.get_color(),
-                label=f"linear, Fz = {fz:,.0f} N")
-    ax.set_xlabel("slip angle alpha [deg]")
-    ax.set_ylabel("lateral force Fy [N]")
-    ax.set_ylim(-12000, 12000)
-    ax.set_title("Fig. 10: lateral force, linear vs Pacejka '89")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, "fig10_tire_fy.png")
+    curves = (
+        ("fig09_tire_fx.png", kappa, kappa, pac.fx_pure, lin.fx_pure,
+         "longitudinal slip ratio kappa [-]", "longitudinal force Fx [N]",
+         "Fig. 9: longitudinal force, linear vs Pacejka '89"),
+        ("fig10_tire_fy.png", np.degrees(alpha), alpha, pac.fy_pure, lin.fy_pure,
+         "slip angle alpha [deg]", "lateral force Fy [N]",
+         "Fig. 10: lateral force, linear vs Pacejka '89"),
+    )
+    for name, x_plot, slip, f_pac, f_lin, xlabel, ylabel, title in curves:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for fz in loads:
+            (l1,) = ax.plot(x_plot, f_pac(fz, slip), label=f"Pacejka, Fz = {fz:,.0f} N")
+            ax.plot(x_plot, f_lin(fz, slip), "--", color=l1.get_color(),
+                    label=f"linear, Fz = {fz:,.0f} N")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_ylim(-12000, 12000)
+        ax.set_title(title)
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        save(fig, name)
 
     fig, ax = plt.subplots(figsize=(6, 6))
     fz = fzs
