@@ -271,14 +271,10 @@ class AMC:
         """Per-sample preview feed-forward for known future disturbances, shape (n, 6):
         u_ff(k) = sum_j F_j z(k+1+j) + F_tail z(k+Np) (4 columns, samples past the end hold the
         last row), then theta_d(k) and phi_d(k) from the table (n, 8)."""
-        z = np.asarray(table, dtype=float)
-        d = self.design(dt)
-        F = d["F"]
-        npv = d["np"]
-        n = z.shape[0]
-        idx = np.minimum(np.arange(n)[:, None] + np.append(np.arange(1, npv + 1), npv)[None, :],
-                         n - 1)
-        u_ff = np.einsum("sij,ksj->ki", F, z[idx])
+        z = np.ascontiguousarray(table, dtype=float)
+        F = np.ascontiguousarray(self.design(dt)["F"])
+        u_ff = np.empty((z.shape[0], 4))
+        K.amc_feedforward(F, z, u_ff)
         return np.column_stack([u_ff, z[:, 6], z[:, 7]])
 
     def filter_alpha(self, dt: float) -> float:

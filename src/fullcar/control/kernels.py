@@ -396,3 +396,24 @@ def lowpass_zero_lag(y, alpha):
         y[i] = y[i - 1] + alpha * (y[i] - y[i - 1])
     for i in range(y.size - 2, -1, -1):
         y[i] = y[i + 1] + alpha * (y[i] - y[i + 1])
+
+
+@njit(cache=True)
+def amc_feedforward(F, z, out):
+    """Preview feed-forward along a known disturbance table z (n, 8) into out (n, 4):
+    u_ff(k) = sum_{s < np} F[s] z(k+1+s) + F[np] z(k+np), samples past the end held
+    (docs/amc.md). F has shape (np + 1, 4, 8)."""
+    n = z.shape[0]
+    npv = F.shape[0] - 1
+    for k in range(n):
+        for i in range(4):
+            out[k, i] = 0.0
+        for st in range(npv + 1):
+            kk = k + (st + 1 if st < npv else npv)
+            if kk > n - 1:
+                kk = n - 1
+            for i in range(4):
+                acc = 0.0
+                for j in range(N_Z):
+                    acc += F[st, i, j] * z[kk, j]
+                out[k, i] += acc
