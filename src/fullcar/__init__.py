@@ -44,7 +44,7 @@ def _configure_numba_cache() -> None:
 
 _configure_numba_cache()
 
-from . import maneuvers  # noqa: E402
+from . import analysis, control, maneuvers  # noqa: E402
 from .params import ParameterError, Vehicle, load_vehicle, vehicle  # noqa: E402
 from .sim.results import BatchResult, Event, SimResult  # noqa: E402
 from .sim.runner import MODELS, Limits, max_stable_step, simulate  # noqa: E402
@@ -62,6 +62,8 @@ __all__ = [
     "SimResult",
     "Vehicle",
     "__version__",
+    "analysis",
+    "control",
     "load_vehicle",
     "maneuvers",
     "max_stable_step",
