@@ -42,8 +42,15 @@ def _save_runs(out: Path, prefix: str, runs: dict, csvs: list) -> None:
         csvs.append(p.name)
 
 
-def _fig(out: Path, name: str) -> Path:
-    return out / name
+def _figures(out: Path, o: Outcome, prefix: str, runs: dict, plots, title: str,
+             refs: dict | None = None) -> None:
+    """One comparison figure per (thesis figure number, signals) entry, named after both."""
+    from ..plotting import compare
+
+    for fig, sig in plots:
+        name = f"fig{fig}_{prefix}_{'_'.join(sig)}.png"
+        compare(runs, sig, title=f"Fig. {fig}: {title}", refs=refs, path=out / name)
+        o.figures.append(name)
 
 
 def exp_presets(out: Path, quick: bool) -> Outcome:
@@ -64,7 +71,7 @@ def exp_presets(out: Path, quick: bool) -> Outcome:
 
 
 def exp_tires(out: Path, quick: bool) -> Outcome:
-    from ..plotting import compare, tire_figures
+    from ..plotting import tire_figures
 
     o = Outcome("tires", "4.1 Tire model comparison (Figs. 9-16)",
                 "Linear and Pacejka tires agree at 0.3 deg steer and 20 km/h; at 4 deg and "
@@ -83,10 +90,9 @@ def exp_tires(out: Path, quick: bool) -> Outcome:
             m = m.with_duration(2.0)
         runs = {t: simulate(car, m, tire=t) for t in ("linear", "pacejka")}
         _save_runs(out, f"tires_{key}", runs, o.csvs)
-        for sig, fig in zip(("steer", "fx_fl", "fy_fl"), figs, strict=True):
-            name = f"fig{fig}_{key}_{sig}.png"
-            compare(runs, [sig], title=f"Fig. {fig}: {m.description}", path=out / name)
-            o.figures.append(name)
+        _figures(out, o, key, runs, [(f, [sig]) for f, sig in zip(figs, ("steer", "fx_fl",
+                                                                           "fy_fl"), strict=True)],
+                 m.description)
         peaks[key] = {t: float(np.abs(r["fy_fl"]).max()) for t, r in runs.items()}
         finals[key] = {t: float(r["fy_fl"][-1]) for t, r in runs.items()}
         use[key] = {t: float((np.hypot(r["fx_fl"], r["fy_fl"]) / np.maximum(r["fz_fl"], 1.0))
@@ -118,7 +124,6 @@ def exp_tires(out: Path, quick: bool) -> Outcome:
 
 
 def exp_esc(out: Path, quick: bool) -> Outcome:
-    from ..plotting import compare
 
     o = Outcome("esc", "4.2 ESC on the S-turn at 50 km/h, 'oversteer' set (Figs. 17-25)",
                 "The conventional ESC loses about half the speed within 5 s; the "
@@ -139,11 +144,8 @@ def exp_esc(out: Path, quick: bool) -> Outcome:
     plots = [(17, ["steer"]), (18, ["speed"]), (19, ["yaw_rate"]), (20, ["yaw"]),
              (21, ["alpha_rr"]), (22, ["alpha_fr"]), (23, ["torque_cmd_rl"]),
              (24, ["torque_cmd_rr"]), (25, ["tire_defl_fl", "tire_defl_fr"])]
-    for fig, sig in plots:
-        name = f"fig{fig}_esc_{'_'.join(sig)}.png"
-        compare(runs, sig, title=f"Fig. {fig}: S-turn at 50 km/h",
-                refs={"yaw_rate": "yaw_rate_ref", "yaw": "yaw_ref_angle"}, path=out / name)
-        o.figures.append(name)
+    _figures(out, o, "esc", runs, plots, "S-turn at 50 km/h",
+             refs={"yaw_rate": "yaw_rate_ref", "yaw": "yaw_ref_angle"})
     i5 = lambda r: value_at(r, "speed", 5.0) * KPH  # noqa: E731
     met = {
         "speed_final_kph": {k: float(r["speed"][-1] * KPH) for k, r in runs.items()},
@@ -192,7 +194,6 @@ def exp_esc(out: Path, quick: bool) -> Outcome:
 
 
 def exp_amc(out: Path, quick: bool) -> Outcome:
-    from ..plotting import compare
 
     o = Outcome("amc", "4.3 AMC on the steady 2 deg curve at 80 km/h, neutral set (Figs. 26-36)",
                 "AMC shrinks the left/right front vertical-force difference (5,700 N passive vs "
@@ -209,10 +210,7 @@ def exp_amc(out: Path, quick: bool) -> Outcome:
                                                                   "tire_defl_fr"]),
              (32, ["fz_fl", "fz_fr"]), (33, ["u"]), (34, ["v"]), (35, ["fy_fl", "fy_fr"]),
              (36, ["alpha_fl"])]
-    for fig, sig in plots:
-        name = f"fig{fig}_amc_{'_'.join(sig)}.png"
-        compare(runs, sig, title=f"Fig. {fig}: steady 2 deg curve at 80 km/h", path=out / name)
-        o.figures.append(name)
+    _figures(out, o, "amc", runs, plots, "steady 2 deg curve at 80 km/h")
     t3 = 3.0
     dfz = {k: float(np.interp(t3, r.time, lr_difference(r, "fz"))) for k, r in runs.items()}
     dfy = {k: float(np.interp(t3, r.time, lr_difference(r, "fy"))) for k, r in runs.items()}
@@ -241,7 +239,7 @@ def exp_amc(out: Path, quick: bool) -> Outcome:
 
 
 def exp_integrated(out: Path, quick: bool) -> Outcome:
-    from ..plotting import bar_metrics, compare
+    from ..plotting import bar_metrics
 
     o = Outcome("integrated", "4.4 ESC + AMC at 80 km/h, 'oversteer' set (Figs. 37-42, eq. 90)",
                 "Tire-deflection and rear lateral-force left/right differences shrink from "
@@ -258,11 +256,8 @@ def exp_integrated(out: Path, quick: bool) -> Outcome:
         r.signals["yaw_rate_ref"] = reference_yaw_rate(car, r)
     plots = [(37, ["steer"]), (38, ["tire_defl_fl", "tire_defl_fr"]), (39, ["fz_fl", "fz_fr"]),
              (40, ["fy_rl", "fy_rr"]), (41, ["yaw_rate"]), (42, ["beta"])]
-    for fig, sig in plots:
-        name = f"fig{fig}_integrated_{'_'.join(sig)}.png"
-        compare(runs, sig, title=f"Fig. {fig}: 3 deg curve at 80 km/h, 'oversteer' set",
-                refs={"yaw_rate": "yaw_rate_ref"}, path=out / name)
-        o.figures.append(name)
+    _figures(out, o, "integrated", runs, plots, "3 deg curve at 80 km/h, 'oversteer' set",
+             refs={"yaw_rate": "yaw_rate_ref"})
     beta = {k: rms(r["beta"]) * DEG for k, r in runs.items()}
     fyr = {k: float(np.abs(lr_difference(r, "fy", "rear")).max()) for k, r in runs.items()}
     tdf = {k: float(np.mean(np.abs(lr_difference(r, "tire_defl")))) for k, r in runs.items()}
