@@ -16,6 +16,7 @@ import numpy as np
 import fullcar
 from fullcar import maneuvers as M
 from fullcar.analysis import stability_map
+from fullcar.control import AMC, ESC
 
 
 def best(fn, n=5):
@@ -31,55 +32,90 @@ def line(label, value):
     print(f"  {label:<62s} {value}")
 
 
+def grid_initials(n=41):
+    """The 41 x 41 phase-plane grid of the stability maps: +-100 deg/s x +-8 m/s."""
+    return [{"yaw_rate": float(r), "lateral_velocity": float(v)}
+            for r in np.radians(np.linspace(-100, 100, n)) for v in np.linspace(-8, 8, n)]
+
+
+def esc_amc(car, preview):
+    return [ESC(car), AMC(car, preview=preview)]
+
+
 def main() -> None:
     print(f"fullcar {fullcar.__version__} benchmarks: {os.cpu_count()} cores, numba "
           f"{numba.__version__}, threads {numba.get_num_threads()}")
     car = fullcar.vehicle("oversteer")
     man = M.sine_steer(speed_kph=80, amplitude_deg=2, frequency_hz=0.5, duration=10.0)
 
-    print("\n1. one 10 s maneuver (sine steer 2 deg 0.5 Hz, 80 km/h, dt 5 ms, warm, full log)")
+    print("\n1. one 10 s maneuver (sine steer 2 deg 0.5 Hz, 80 km/h, dt 5 ms, 0.3 s preview, "
+          "warm, full log)")
+    cases = []
     for tire in ("linear", "pacejka", "combined"):
         for ctrl in (None, "esc", "esc-cv", "esc-tv", "amc", "esc+amc"):
             if tire != "combined" and ctrl not in (None, "esc+amc"):
                 continue
-            fullcar.simulate(car, man, tire=tire, control=ctrl)
-            t = best(lambda tire=tire, ctrl=ctrl: fullcar.simulate(car, man, tire=tire,
-                                                                  control=ctrl), n=3)
-            line(f"14-DOF, {tire}, control {ctrl or 'none'}",
-                 f"{t * 1e3:8.2f} ms  (real-time x{10 / t:,.0f})")
+            cases.append((tire, ctrl, ctrl or "none"))
+    for preview in ("rate", "hold"):
+        cases.append(("combined", esc_amc(car, preview), f"esc+amc, {preview} preview"))
+    for tire, ctrl, label in cases:
+        r = fullcar.simulate(car, man, tire=tire, control=ctrl)
+        t = best(lambda tire=tire, ctrl=ctrl: fullcar.simulate(car, man, tire=tire,
+                                                              control=ctrl), n=5)
+        passes = r.meta.get("preview_passes")
+        extra = f", {passes} passes" if passes else ""
+        line(f"14-DOF, {tire}, control {label}{extra}",
+             f"{t * 1e3:8.2f} ms  (real-time x{10 / t:,.0f})")
     r = fullcar.simulate(car, man, tire="combined", substeps=4)
     nsteps = (r.time.size - 1) * 4
     t = best(lambda: fullcar.simulate(car, man, tire="combined", substeps=4, log="metrics"))
     line("us per RK4 step (combined, no controller, metrics only)", f"{t / nsteps * 1e6:8.2f} us")
-    line("deterministic AMC passes (esc+amc)",
-         f"{fullcar.simulate(car, man, tire='combined', control='esc+amc').meta['preview_passes']}")
 
-    print("\n2. batch scaling (combined tires, ESC, 10 s, metrics only)")
-    base = None
-    for nb in (1, 100, 1681, 10000):
-        inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, nb)]
-        t0 = time.perf_counter()
-        fullcar.simulate(car, man, tire="combined", control="esc", initial=inis, log="metrics")
-        t = time.perf_counter() - t0
-        base = base or t
-        line(f"{nb:6d} runs", f"{t:8.3f} s  {nb * 10 / t:10,.0f} vehicle-s/s  "
-             f"({t / nb * 1e3:.2f} ms per run)")
+    print("\n2. batch scaling (combined tires, 10 s, metrics only)")
+    for label, ctrl in (("ESC", "esc"), ("ESC+AMC deterministic", "esc+amc"),
+                        ("ESC+AMC rate preview", esc_amc(car, "rate"))):
+        for nb in (1, 100, 1681, 10000):
+            if nb == 10000 and label != "ESC":
+                continue
+            inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, nb)]
+            t0 = time.perf_counter()
+            fullcar.simulate(car, man, tire="combined", control=ctrl, initial=inis,
+                             log="metrics")
+            t = time.perf_counter() - t0
+            line(f"{label}: {nb:6d} runs", f"{t:8.3f} s  {nb * 10 / t:10,.0f} vehicle-s/s  "
+                 f"({t / nb * 1e3:.2f} ms per run)")
     inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, 400)]
-    times = {}
-    for nt in (1, 2):
-        if nt > numba.config.NUMBA_NUM_THREADS:
-            continue
-        numba.set_num_threads(nt)
-        times[nt] = best(lambda: fullcar.simulate(car, man, tire="combined", control="esc",
-                                                  initial=inis, log="metrics"), n=2)
-        line(f"400 runs with {nt} thread(s)", f"{times[nt]:8.3f} s")
-    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    if 2 in times:
-        line("parallel efficiency 1 -> 2 threads", f"{times[1] / (2 * times[2]) * 100:7.1f} %")
+    for label, ctrl in (("ESC", "esc"), ("ESC+AMC rate", esc_amc(car, "rate"))):
+        times = {}
+        for nt in (1, 2):
+            if nt > numba.config.NUMBA_NUM_THREADS:
+                continue
+            numba.set_num_threads(nt)
+            times[nt] = best(lambda ctrl=ctrl: fullcar.simulate(
+                car, man, tire="combined", control=ctrl, initial=inis, log="metrics"), n=2)
+            line(f"{label}: 400 runs with {nt} thread(s)", f"{times[nt]:8.3f} s")
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        if 2 in times:
+            line(f"{label}: parallel efficiency 1 -> 2 threads",
+                 f"{times[1] / (2 * times[2]) * 100:7.1f} %")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     line("peak resident memory so far (incl. 10,000-run metrics batch)", f"{rss:8.0f} MB")
 
-    print("\n3. stability map 41 x 41 at 50 km/h, 2.5 s per run")
+    print("\n3. 41 x 41 phase-plane grid at 50 km/h (+-100 deg/s x +-8 m/s, combined tires, "
+          "ESC+AMC)")
+    grid = grid_initials()
+    for dur in (2.5, 10.0):
+        straight = M.straight(speed_kph=50, duration=dur)
+        for label, ctrl in (("deterministic", "esc+amc"), ("rate", esc_amc(car, "rate"))):
+            t0 = time.perf_counter()
+            res = fullcar.simulate(car, straight, tire="combined", control=ctrl, initial=grid,
+                                   log="metrics")
+            t = time.perf_counter() - t0
+            simulated = sum(r.metrics["final_time"] for r in res)
+            line(f"1,681 runs x {dur:g} s, {label} preview",
+                 f"{t:8.2f} s  ({1681 * dur / t:,.0f} vehicle-s/s; "
+                 f"{simulated / t:,.0f} counting early stops)")
+    print("   stability maps (fullcar.analysis.stability_map, 2.5 s criterion, Pacejka tires)")
     for ctrl in (None, "esc+amc"):
         t0 = time.perf_counter()
         sm = stability_map(car, control=ctrl, grid=(41, 41))
@@ -117,6 +153,12 @@ def main() -> None:
     subprocess.run([sys.executable, "-m", "fullcar.cli", "--help"], capture_output=True,
                    check=True)
     line("`fullcar --help`", f"{time.perf_counter() - t0:8.2f} s")
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "fullcar.cli", "reproduce", "--out", d,
+                        "--force"], capture_output=True, check=False)
+        line("warm `fullcar reproduce` (all experiments, figures, report)",
+             f"{time.perf_counter() - t0:8.1f} s")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ Public API (everything else is internal)::
     res["yaw_rate"]
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 
 def _configure_numba_cache() -> None:

@@ -101,6 +101,12 @@ def uncontrollable_directions(vehicle) -> np.ndarray:
     return np.stack([q[0] - q[1], q[0] - q[2], q[0] - q[3]])
 
 
+_DESIGNS: dict = {}
+"""Designs by (vehicle, weights, discretization, preview time, dt): all inputs are frozen, so a
+design is computed once per process (oldest dropped beyond ``_DESIGN_CACHE_SIZE``)."""
+_DESIGN_CACHE_SIZE = 64
+
+
 class AMC:
     """LQ attitude motion controller for ``vehicle``.
 
@@ -117,7 +123,10 @@ class AMC:
         Actuator force limit per corner, N (default: the vehicle's ``max_active_force``).
     discretization : "euler" | "zoh"
     iterations : int
-        Passes of the maneuver used to build the deterministic preview (>= 1).
+        Deterministic preview: passes of the maneuver after the preliminary one (>= 1). The
+        default 1 previews the disturbances of one preliminary pass (AMC with held preview);
+        more passes iterate towards a self-consistent preview, which converges for the AMC alone
+        but not reliably with the ESC in the loop (docs/amc.md).
     moment_filter_hz : float
         Cut-off of the first-order low-pass on the measured disturbance moments (the moment
         estimate fed to eq. 80 and to the preview), Hz; the deterministic preview table is
@@ -131,7 +140,7 @@ class AMC:
     def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
                  preview_time: float = 0.3, roll_limit_deg: float = 20.0,
                  pitch_limit_deg: float = 10.0, max_force: float | None = None,
-                 discretization: str = "euler", iterations: int = 3, tolerance: float = 0.02,
+                 discretization: str = "euler", iterations: int = 1, tolerance: float = 0.02,
                  moment_filter_hz: float = 2.0):
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
@@ -181,10 +190,16 @@ class AMC:
         """Discrete design at sample period ``dt`` (s): matrices of eqs. (69), (73), the Riccati
         solution P (eq. 75), gains K1 (x), K3 (w), K4 (b_R), the closed loop A1 + B1 K1 and the
         preview gains F_j (4 x 8 each, on z = [w, theta_d, phi_d]) with the tail gain."""
-        cache = self.__dict__.setdefault("_designs", {})
-        if dt in cache:
-            return cache[dt]
-        cache[dt] = d = self._design(dt)
+        key = (self.vehicle, self.weights, self.discretization, self.preview_time, float(dt))
+        d = _DESIGNS.get(key)
+        if d is None:
+            d = self._design(dt)
+            for a in d.values():
+                if isinstance(a, np.ndarray):
+                    a.setflags(write=False)
+            if len(_DESIGNS) >= _DESIGN_CACHE_SIZE:
+                _DESIGNS.pop(next(iter(_DESIGNS)))
+            _DESIGNS[key] = d
         return d
 
     def _design(self, dt: float) -> dict:

@@ -99,3 +99,11 @@ def store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, fact):
     aux[A_KAPPA + i] = kappa
     aux[A_TORQUE + i] = tau
     aux[A_FACT + i] = fact
+
+
+@njit(cache=True, inline="always")
+def load_corner(aux, i):
+    """Corner i's forces and slips as stored by :func:`store_corner`:
+    (fx, fy, fxg, fyg, alpha, kappa)."""
+    return (aux[A_FX + i], aux[A_FY + i], aux[A_FXG + i], aux[A_FYG + i], aux[A_ALPHA + i],
+            aux[A_KAPPA + i])

@@ -29,7 +29,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .corner import corner_forces, store_corner, wheel_torque
+from .corner import corner_forces, load_corner, store_corner, wheel_torque
 from .layout import (
     A_AX,
     A_AY,
@@ -79,12 +79,14 @@ from .layout import (
 
 
 @njit(cache=True)
-def rhs14(x, s, p, tire, tc, dx, aux):
+def rhs14(x, s, p, tire, tc, dx, aux, reuse=False):
     """Time derivative of the 14-DOF state.
 
     x: state, shape (27,) (layout ``U ... POS_Y``); s: stage inputs, shape (N_STAGE,);
     p: packed vehicle, shape (N_PARAM,); tire: tire model code; tc: Pacejka coefficients (22,).
-    Writes dx (27,) and aux (N_AUX,) in place.
+    Writes dx (27,) and aux (N_AUX,) in place. ``reuse``: the state and maneuver inputs are
+    those of the previous call and only the commands (torques, active forces) changed, so the
+    tire forces stored in aux by that call are reused.
     """
     m = p[P_M]
     g = p[P_G]
@@ -120,9 +122,15 @@ def rhs14(x, s, p, tire, tc, dx, aux):
         cd_i = cdel if i < 2 else 1.0
         sd_i = sdel if i < 2 else 0.0
         om = x[OMEGA + i]
-        fx, fy, fxg, fyg, alpha, kappa = corner_forces(
-            i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
-        )
+        if reuse:
+            # same state and maneuver inputs as the last call, new commands: the tire forces
+            # do not depend on the commands (torques act on the wheel spin, active forces on the
+            # suspension), so they are taken from aux instead of evaluated again
+            fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
+        else:
+            fx, fy, fxg, fyg, alpha, kappa = corner_forces(
+                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
+            )
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)
         sum_fxg += fxg

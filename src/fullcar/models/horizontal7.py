@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from .corner import corner_forces, store_corner, wheel_torque
+from .corner import corner_forces, load_corner, store_corner, wheel_torque
 from .layout import (
     A_AX,
     A_AY,
@@ -49,11 +49,11 @@ from .layout import (
 
 
 @njit(cache=True)
-def rhs7h(x, s, p, tire, tc, dx, aux):
+def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False):
     """Time derivative of the 7-DOF horizontal state, shape (10,) (layout ``H_*``).
 
     Eqs. (1)-(5) with eq. (4) for ground forces; inputs as for :func:`rhs14` (steer, torques,
-    friction). Writes dx and aux in place.
+    friction). Writes dx and aux in place; ``reuse`` as for :func:`rhs14`.
     """
     u = x[H_U]
     v = x[H_V]
@@ -72,9 +72,15 @@ def rhs7h(x, s, p, tire, tc, dx, aux):
         om = x[H_OMEGA + i]
         cd_i = cdel if i < 2 else 1.0
         sd_i = sdel if i < 2 else 0.0
-        fx, fy, fxg, fyg, alpha, kappa = corner_forces(
-            i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
-        )
+        if reuse:
+            # same state and maneuver inputs as the last call, new commands: the tire forces
+            # do not depend on the commands (torques act on the wheel spin, active forces on the
+            # suspension), so they are taken from aux instead of evaluated again
+            fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
+        else:
+            fx, fy, fxg, fyg, alpha, kappa = corner_forces(
+                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
+            )
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[H_OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (5)
         sum_fxg += fxg

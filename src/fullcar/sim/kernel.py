@@ -65,6 +65,8 @@ from ..models.layout import (
     P_KT,
     P_RO,
     P_VLOW,
+    P_XI,
+    P_YI,
     PITCH,
     PITCH_RATE,
     POS_X,
@@ -140,11 +142,12 @@ EV_LIFTOFF = 4
 EVENT_KINDS = {EV_NAN: "nan", EV_ROLL: "roll_limit", EV_PITCH: "pitch_limit",
                EV_LIFTOFF: "wheel_liftoff"}
 
-# limits array layout: roll and pitch limits (rad), lift-off time (s), and the wheel-spin
-# stiffness coefficient C_max r_o^2 / J_w (m/s^2 ... i.e. lambda * speed, m/s^2) and the
-# speed-independent stiffest rate (1/s) used to schedule sub-steps
-LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_SPIN_COEF, LIM_RATE0, LIM_STAB = 0, 1, 2, 3, 4, 5
-N_LIMITS = 6
+# limits array layout: roll and pitch limits (rad), lift-off time (s), the lateral/yaw slip
+# stiffness coefficient (lambda * speed, m/s^2), the speed-independent stiffest rate (wheel hop,
+# 1/s) used to schedule sub-steps, the |h lambda| allowed for RK4 stability and the
+# |h lambda| allowed on the exponentially integrated wheel spin (an accuracy bound)
+LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_LAT_COEF, LIM_RATE0, LIM_STAB, LIM_SPIN = range(7)
+N_LIMITS = 7
 
 # event record layout: kind, time, value, samples simulated
 E_KIND, E_TIME, E_VALUE, E_NVALID = 0, 1, 2, 3
@@ -160,11 +163,11 @@ METRIC_NAMES = ("max_abs_roll", "max_abs_pitch", "max_abs_yaw_rate", "max_speed"
 
 
 @njit(cache=True)
-def _rhs(model, x, s, p, tire, tc, lin, dx, aux):
+def _rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False):
     if model == MODEL_14:
-        rhs14(x, s, p, tire, tc, dx, aux)
+        rhs14(x, s, p, tire, tc, dx, aux, reuse)
     elif model == MODEL_7H:
-        rhs7h(x, s, p, tire, tc, dx, aux)
+        rhs7h(x, s, p, tire, tc, dx, aux, reuse)
     else:
         rhs7v(x, s, p, lin, dx, aux)
 
@@ -309,33 +312,36 @@ def _accumulate(k, row, mt):
 
 @njit(cache=True)
 def auto_substeps(dt, x, model, tire, p, tc, limits):
-    """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
+    """Number of RK4 sub-steps for the next sample.
 
-    The stiffest mode of the horizontal models is the wheel spin against the tire's slip
-    stiffness: lambda ~ C(F_z) r_o^2 / (J_w max(u_min, v_low)), with C the slip stiffness at the
-    largest current tire load (times 1.25 for the loads reached within the sample; the magic
-    formula is steepest at zero slip). It is stiff only at low speed and high load, so the count
-    is scheduled on the current state (docs/models.md). The wheel-hop rate adds LIM_RATE0.
+    Stability: the stiffest modes left to classic RK4 are the lateral and yaw slip modes,
+    lambda ~ C_y,total (1/m_T + x_i^2/J_z) / max(u_min, v_low) (LIM_LAT_COEF / speed), and the
+    wheel hop (LIM_RATE0); h lambda <= LIM_STAB. Accuracy: the wheel spins are integrated
+    exponentially (:func:`_spin_rates`), which is stable at any step but loses accuracy in
+    quasi-static braking when h lambda_spin is large, so h lambda_spin <= LIM_SPIN with
+    lambda_spin = C(1.1 F_z,max) r_o^2 / (J_w max(u_min, v_low)). Both bounds are mild above
+    walking pace: a 5 ms sample is one step from about 30 km/h (docs/models.md).
     """
     if model == MODEL_7V:
         return max(1, int(math.ceil(dt * limits[LIM_RATE0] / limits[LIM_STAB])))
+    fz = 0.0
     if model == MODEL_14:
         u_min = abs(x[U]) - abs(x[YAW_RATE]) * 1.0
-        fz = 0.0
         for i in range(4):
             f = p[P_KT + i] * x[XT + i]
             if f > fz:
                 fz = f
     else:
         u_min = abs(x[H_U]) - abs(x[H_YAW_RATE]) * 1.0
-        fz = 0.0
         for i in range(4):
             if p[P_FZS + i] > fz:
                 fz = p[P_FZS + i]
     vlow = p[P_VLOW]
     if not (u_min > vlow):
         u_min = vlow
-    fz *= 1.25
+    lam = limits[LIM_LAT_COEF] / u_min + limits[LIM_RATE0]
+    n = int(math.ceil(dt * lam / limits[LIM_STAB]))
+    fz *= 1.1
     if tire == TIRE_LINEAR:
         c = 0.0
         for i in range(4):
@@ -344,11 +350,86 @@ def auto_substeps(dt, x, model, tire, p, tc, limits):
                 c = ci
     else:
         c = pacejka_x_bcd(fz, tc)[2] * 100.0
-    lam = c * p[P_RO] * p[P_RO] / p[P_JW] / u_min + limits[LIM_RATE0]
-    n = int(math.ceil(dt * lam / limits[LIM_STAB]))
+    lam_spin = c * p[P_RO] * p[P_RO] / (p[P_JW] * u_min)
+    n_spin = int(math.ceil(dt * lam_spin / limits[LIM_SPIN]))
+    if n_spin > n:
+        n = n_spin
     if n < 1:
         n = 1
     return n
+
+
+@njit(cache=True)
+def _phis(z):
+    """phi_1, phi_2, phi_3 of the exponential integrators, phi_k(z) = sum_j z^j / (j + k)!,
+    and exp(z); Taylor series for |z| < 1 (no cancellation), closed forms otherwise."""
+    if abs(z) < 1.0:
+        # phi_3 = sum_j z^j / (j + 3)!, j = 0..16 (terms fall below 1e-16), then
+        # phi_k = 1/k! + z phi_(k+1)
+        term = 1.0 / 6.0
+        p3 = term
+        for j in range(1, 17):
+            term *= z / (j + 3)
+            p3 += term
+        p2 = 0.5 + z * p3
+        p1 = 1.0 + z * p2
+        ez = 1.0 + z * p1
+    else:
+        ez = math.exp(z)
+        p1 = (ez - 1.0) / z
+        p2 = (p1 - 1.0) / z
+        p3 = (p2 - 0.5) / z
+    return p1, p2, p3, ez
+
+
+@njit(cache=True)
+def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam):
+    """Linear part -lambda_i of the four wheel-spin equations for the exponential integrator.
+
+    lambda_i = C(F_z,i) r_i^2 / (J_w max(|u_w,i|, v_low)) is the zero-slip stiffness of the
+    wheel against its tire (eqs. 21, 28, 45: the magic formula is steepest at zero slip, so this
+    bounds the true rate from above), from the loads of the last right-hand side (aux) with a
+    10 % margin. Writes the state indices of the wheel speeds into widx (4,) and lambda into lam
+    (4,), 1/s. Returns False for a plant without wheels.
+    """
+    if model == MODEL_7V:
+        return False
+    if model == MODEL_14:
+        u = x[U]
+        v = x[V]
+        r = x[YAW_RATE]
+        o = OMEGA
+    else:
+        u = x[H_U]
+        v = x[H_V]
+        r = x[H_YAW_RATE]
+        o = H_OMEGA
+    delta = s[S_STEER]
+    cd = math.cos(delta)
+    sd = math.sin(delta)
+    vlow = p[P_VLOW]
+    for i in range(4):
+        widx[i] = o + i
+        ui = u - r * p[P_YI + i]
+        vi = v + r * p[P_XI + i]
+        if i < 2:
+            uw = ui * cd + vi * sd
+        else:
+            uw = ui
+        den = max(abs(uw), vlow)
+        fz = 1.1 * aux[A_FZ + i]
+        if fz <= 0.0:
+            lam[i] = 0.0
+            continue
+        if tire == TIRE_LINEAR:
+            c = p[P_CT + i] * fz / p[P_FZS + i]
+        else:
+            c = pacejka_x_bcd(fz, tc)[2] * 100.0
+        if c < 0.0:
+            c = 0.0
+        radius = p[P_RO] - (x[XT + i] if model == MODEL_14 and x[XT + i] > 0.0 else 0.0)
+        lam[i] = c * radius * radius / (p[P_JW] * den)
+    return True
 
 
 @njit(cache=True)
@@ -357,7 +438,8 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
     """Integrate one run of ``nout`` samples spaced ``dt`` apart; log every ``dec``-th sample
     into out/xout (``dec`` = 0 logs nothing: metrics only) and accumulate metrics in mt.
 
-    RK4 with ``nsub`` sub-steps per sample (h = dt / nsub); the maneuver inputs are interpolated at
+    RK4 with ``nsub`` sub-steps per sample (h = dt / nsub; 0: scheduled by :func:`auto_substeps`),
+    exponential (ETDRK4) on the stiff wheel-spin modes; the maneuver inputs are interpolated at
     every stage time, controller commands are computed at each sample and held. out: (nout, N_SIG)
     signals; xout: (nout, nx) states; ev: (N_EVENT,) event record. Rows after an event stay NaN.
     mt: (N_METRIC,) metrics (maxima, final values, sum of beta^2 for the RMS).
@@ -374,6 +456,24 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
     cs = np.zeros(N_CSTATE)
     cout = np.zeros(N_COUT)
     row = np.empty(N_SIG)
+    widx = np.zeros(4, dtype=np.int64)
+    lam = np.zeros(4)
+    ce1 = np.zeros(4)
+    ce2 = np.zeros(4)
+    ca = np.zeros(4)
+    cb = np.zeros(4)
+    cc1 = np.zeros(4)
+    cc2 = np.zeros(4)
+    cf1 = np.zeros(4)
+    cf2 = np.zeros(4)
+    cf3 = np.zeros(4)
+    n1 = np.zeros(4)
+    n2 = np.zeros(4)
+    n3 = np.zeros(4)
+    xa = np.zeros(4)
+    xb = np.zeros(4)
+    xc = np.zeros(4)
+    xw = np.zeros(4)
     h = dt
     hint = 0
     lift = 0
@@ -395,7 +495,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             _fill_row(model, t, x, k1, aux, p, cout, row)
             control_step(ctrl, k, t, dt, row, s, p, cp, cs, cout)
             hint = _stage_inputs(t, tt, tab, hint, cout, s)
-            _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+            _rhs(model, x, s, p, tire, tc, lin, k1, aux, True)
         _fill_row(model, t, x, k1, aux, p, cout, row)
         if dec > 0 and k % dec == 0:
             kr = k // dec
@@ -444,19 +544,63 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             if jsub > 0:
                 hint = _stage_inputs(ts, tt, tab, hint, cout, s)
                 _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+            # exponential RK4 (Krogstad 2005) on the wheel spins with the linear part -lambda_i;
+            # classic RK4 on every other state (the same method with a zero linear part)
+            spin = _spin_rates(model, tire, x, s, p, tc, aux, widx, lam)
+            if spin:
+                for i in range(4):
+                    z = -lam[i] * h
+                    p1h, p2h, _, e2 = _phis(0.5 * z)
+                    p1, p2, p3, e1 = _phis(z)
+                    ce2[i] = e2
+                    ca[i] = 0.5 * h * p1h
+                    cb[i] = h * p2h
+                    cc1[i] = h * p1
+                    cc2[i] = 2.0 * h * p2
+                    ce1[i] = e1
+                    cf1[i] = h * (p1 - 3.0 * p2 + 4.0 * p3)
+                    cf2[i] = h * (p2 - 2.0 * p3)
+                    cf3[i] = h * (4.0 * p3 - p2)
             hint = _stage_inputs(ts + 0.5 * h, tt, tab, hint, cout, s)
             for c in range(nx):
                 xt[c] = x[c] + 0.5 * h * k1[c]
+            if spin:
+                for i in range(4):
+                    j = widx[i]
+                    n1[i] = k1[j] + lam[i] * x[j]
+                    xa[i] = ce2[i] * x[j] + ca[i] * n1[i]
+                    xt[j] = xa[i]
             _rhs(model, xt, s, p, tire, tc, lin, k2, aux)
             for c in range(nx):
                 xt[c] = x[c] + 0.5 * h * k2[c]
+            if spin:
+                for i in range(4):
+                    j = widx[i]
+                    n2[i] = k2[j] + lam[i] * xa[i]
+                    xb[i] = ce2[i] * x[j] + ca[i] * n1[i] + cb[i] * (n2[i] - n1[i])
+                    xt[j] = xb[i]
             _rhs(model, xt, s, p, tire, tc, lin, k3, aux)
             hint = _stage_inputs(ts + h, tt, tab, hint, cout, s)
             for c in range(nx):
                 xt[c] = x[c] + h * k3[c]
+            if spin:
+                for i in range(4):
+                    j = widx[i]
+                    n3[i] = k3[j] + lam[i] * xb[i]
+                    xc[i] = ce1[i] * x[j] + cc1[i] * n1[i] + cc2[i] * (n3[i] - n1[i])
+                    xt[j] = xc[i]
             _rhs(model, xt, s, p, tire, tc, lin, k4, aux)
+            if spin:
+                for i in range(4):
+                    j = widx[i]
+                    n4 = k4[j] + lam[i] * xc[i]
+                    xw[i] = ce1[i] * x[j] + cf1[i] * n1[i] + 2.0 * cf2[i] * (n2[i] + n3[i]) \
+                        + cf3[i] * n4
             for c in range(nx):
                 x[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
+            if spin:
+                for i in range(4):
+                    x[widx[i]] = xw[i]
 
 
 @njit(cache=True, parallel=True)

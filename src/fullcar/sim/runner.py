@@ -46,8 +46,10 @@ _NX = {"14dof": N_STATE_14, "7dof-h": N_STATE_7H, "7dof-v": N_STATE_7V}
 _STATE_NAMES = {"14dof": STATE_NAMES_14, "7dof-h": STATE_NAMES_7H, "7dof-v": STATE_NAMES_7V}
 
 MAX_DT = 0.05
+_RELAX = 0.5
 _CHUNK = 512  # runs per chunk for metrics-only batches with controllers
 STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
+SPIN_ACCURACY = 10.0  # |h lambda| allowed on the exponentially integrated wheel spin
 
 
 @dataclass(frozen=True)
@@ -65,15 +67,20 @@ def _choice(name: str, value, valid) -> None:
         raise ValueError(f"unknown {name} '{value}'; valid: {', '.join(map(str, valid))}")
 
 
-def _tire_stiffness_coef(vehicle: Vehicle, tire: str, tire_model: Pacejka89) -> float:
-    """C_max r_o^2 / J_w, m/s^2: the wheel-spin stiffness times speed, at twice the largest static
-    load (room for load transfer)."""
+def _lateral_coef(vehicle: Vehicle, tire: str, tire_model: Pacejka89) -> float:
+    """Rate times speed of the stiffest slip mode left to RK4, m/s^2: the lateral and yaw slip
+    modes, sum_i C_y,i (1/m_T + x_i^2 / J_z,total), with each cornering stiffness taken at twice
+    the largest static load (room for load transfer). The wheel-spin modes are integrated
+    exponentially and set no step limit (docs/models.md)."""
     fz = 2.0 * float(vehicle.static_wheel_loads.max())
     if tire == "linear":
-        c = 2.0 * float(vehicle.longitudinal_stiffnesses.max())
+        cy = 2.0 * vehicle.cornering_stiffnesses
     else:
-        c = tire_model.slip_stiffness(fz)
-    return c * vehicle.tire_radius**2 / vehicle.wheel_inertia
+        cy = np.full(4, tire_model.cornering_stiffness(fz))
+    xi = vehicle.corner_x
+    mus = vehicle.unsprung_masses
+    jz = vehicle.yaw_inertia + float((mus * (xi**2 + vehicle.corner_y**2)).sum())
+    return float(np.sum(cy * (1.0 / vehicle.total_mass + xi**2 / jz)))
 
 
 def _vertical_rate(vehicle: Vehicle) -> float:
@@ -84,11 +91,12 @@ def _vertical_rate(vehicle: Vehicle) -> float:
 
 def max_stable_step(vehicle: Vehicle, *, model: str = "14dof", tire: str = "pacejka",
                     speed: float = 20.0, slip_speed: float = 2.0) -> float:
-    """Largest RK4 step (s) that keeps the wheel-spin and wheel-hop modes stable at ``speed``
-    (m/s), from |h lambda| <= 2.5 with lambda = C_max r_o^2 / (J_w max(speed, v_low)) + hop."""
+    """Largest RK4 step (s) that keeps the slip and wheel-hop modes stable at ``speed`` (m/s),
+    from |h lambda| <= 2.5 with lambda = lateral coefficient / max(speed, v_low) + hop (the
+    wheel-spin modes are integrated exponentially and do not limit the step)."""
     if model == "7dof-v":
         return STABILITY_LIMIT / _vertical_rate(vehicle)
-    coef = _tire_stiffness_coef(vehicle, tire, Pacejka89())
+    coef = _lateral_coef(vehicle, tire, Pacejka89())
     lam = coef / max(speed, slip_speed) + (_vertical_rate(vehicle) if model == "14dof" else 0.0)
     return STABILITY_LIMIT / lam
 
@@ -219,9 +227,11 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     lim[KN.LIM_PITCH] = limits.pitch
     lim[KN.LIM_LIFTOFF_TIME] = limits.liftoff_time
     v0 = vehicles[0]
-    lim[KN.LIM_SPIN_COEF] = 0.0 if model == "7dof-v" else _tire_stiffness_coef(v0, tire, tm)
-    lim[KN.LIM_RATE0] = _vertical_rate(v0) if model != "7dof-h" else 0.0
+    lim[KN.LIM_LAT_COEF] = 0.0 if model == "7dof-v" else max(
+        _lateral_coef(v, tire, tm) for v in vehicles)
+    lim[KN.LIM_RATE0] = max(_vertical_rate(v) for v in vehicles) if model != "7dof-h" else 0.0
     lim[KN.LIM_STAB] = STABILITY_LIMIT
+    lim[KN.LIM_SPIN] = SPIN_ACCURACY
     if substeps is None:
         nsub = 0
     else:
@@ -342,7 +352,7 @@ def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehi
             if t_old is not None:
                 peak = max(np.abs(t_new[:, 4:6]).max(), 1.0)
                 change = float(np.sqrt(np.mean((t_new[:, 4:6] - t_old[:, 4:6]) ** 2)) / peak)
-                mixed = 0.5 * (t_new + t_old)  # under-relaxed fixed-point iteration
+                mixed = _RELAX * t_new + (1 - _RELAX) * t_old  # under-relaxed fixed-point iteration
                 mixed[:, 6], mixed[:, 7] = _attitude(amcs[b], vehicles[b], mixed[:, 4],
                                                      mixed[:, 5])
                 t_new = mixed
