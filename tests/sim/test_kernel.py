@@ -35,30 +35,71 @@ def test_phi_functions_to_rounding(z):
     np.testing.assert_allclose(got, want, rtol=2e-15, atol=0)
 
 
-def test_stiff_wheel_spin_is_stable_in_one_step(neutral):
+def _braking(torque, speed_kph, steer_deg=0.0):
+    t = np.array([0.0, 0.2, 0.3, 2.5])
+    tq = np.zeros((4, 4))
+    tq[2:] = torque
+    return M.from_table(t, np.array([0.0, 0.0, steer_deg, steer_deg]), torque_nm=tq,
+                        speed_kph=speed_kph)
+
+
+@pytest.mark.parametrize(("torque", "speed_kph", "steer_deg"),
+                         [(-150.0, 10.0, 0.0), (-800.0, 10.0, 0.0), (-1500.0, 30.0, 0.0),
+                          (-2500.0, 40.0, 3.0), (1200.0, 0.0, 0.0)])
+def test_stiff_wheel_spin_in_one_step(neutral, torque, speed_kph, steer_deg):
     """At 10 km/h under braking the wheel-spin rate is C r^2 / (J u) ~ 2,500 1/s: a 5 ms step
-    has h lambda ~ 13, far outside classic RK4's region (2.79). The exponential step stays
-    stable there (within 3 % of the speed); the automatic schedule, which bounds h lambda to 10
-    for accuracy, agrees with RK45 to 0.2 %."""
+    has h lambda ~ 13, far outside classic RK4's region (2.79). One exponential step per sample
+    stays within 0.05 % of RK45 (rtol 1e-9) in speed and 0.2 % of the peak braking force, also
+    when the wheel locks (-1,500 N m rear at 30 km/h, -2,500 N m in a turn at 40 km/h) or spins
+    up from rest (+1,200 N m)."""
     c = Pacejka89().slip_stiffness(float(neutral.static_wheel_loads.max()))
     lam = c * neutral.tire_radius**2 / (neutral.wheel_inertia * 10 / 3.6)
     assert lam * 0.005 > 4 * 2.79
-    t = np.array([0.0, 0.2, 0.3, 2.0])
-    tq = np.zeros((4, 4))
-    tq[2:] = -150.0
-    man = M.from_table(t, np.zeros(4), torque_nm=tq, speed_kph=10)
-    u0 = 10 / 3.6
+    man = _braking(torque, speed_kph, steer_deg)
     one = fullcar.simulate(neutral, man, tire="combined", substeps=1)
-    auto = fullcar.simulate(neutral, man, tire="combined")
     ref = fullcar.simulate(neutral, man, tire="combined", method="RK45")
     assert one.ok and np.all(np.isfinite(one.states))
-    assert np.abs(one["u"] - ref["u"]).max() < 0.03 * u0
-    assert np.abs(auto["u"] - ref["u"]).max() < 2e-3 * u0
-    for c_ in ("fl", "rl"):
-        w = ref[f"omega_{c_}"]
-        assert np.abs(auto[f"omega_{c_}"] - w).max() < 2e-3 * np.abs(w).max()
-        fx = ref[f"fx_{c_}"]
-        assert np.abs(auto[f"fx_{c_}"] - fx).max() < 0.02 * np.abs(fx).max()
+    scale = max(speed_kph / 3.6, 1.0)
+    assert np.abs(one["u"] - ref["u"]).max() < 5e-4 * scale
+    fx = ref["fx_rl"]
+    assert np.abs(one["fx_rl"] - fx).max() < 2e-3 * np.abs(fx).max()
+
+
+@pytest.mark.parametrize("tire", ["linear", "pacejka", "combined"])
+@pytest.mark.parametrize("omega_factor", [0.3, 0.97, 1.0, 1.04, 1.6])
+def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
+    """lambda of the exponential step equals -d(omega')/d(omega) of the right-hand side (central
+    difference), from locked-ish to spinning wheels and with brake torque applied."""
+    from fullcar.tires import TIRE_MODELS
+
+    code = TIRE_MODELS[tire]
+    p = L.pack_vehicle(neutral, 2.0)
+    tc = Pacejka89().coefficients
+    x = initial_state("14dof", p, code, tc, speed=15.0, lateral_velocity=0.3, yaw_rate=0.1)
+    x[L.OMEGA : L.OMEGA + 4] *= omega_factor
+    s = np.zeros(L.N_STAGE)
+    s[L.S_STEER] = 0.02
+    s[L.S_MU : L.S_MU + 4] = 1.0
+    s[L.S_TORQUE : L.S_TORQUE + 4] = -300.0
+    lin = np.zeros((1, 1))
+    aux = np.zeros(L.N_AUX)
+    dx = np.empty(x.size)
+    KN._rhs(KN.MODEL_14, x, s, p, code, tc, lin, dx, aux)
+    widx = np.zeros(4, dtype=np.int64)
+    lam, tw, tu, tv, tr = (np.zeros(4) for _ in range(5))
+    KN._spin_rates(KN.MODEL_14, code, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr)
+    for i in range(4):
+        j = L.OMEGA + i
+        e = 1e-5 * max(abs(x[j]), 1.0)
+        d = []
+        for sign in (1.0, -1.0):
+            y = x.copy()
+            y[j] += sign * e
+            dy = np.empty(x.size)
+            KN._rhs(KN.MODEL_14, y, s, p, code, tc, lin, dy, np.zeros(L.N_AUX))
+            d.append(dy[j])
+        fd = -(d[0] - d[1]) / (2 * e)
+        assert lam[i] == pytest.approx(fd, rel=1e-5, abs=1e-3), (i, lam[i], fd)
 
 
 def test_exponential_step_keeps_equilibria(neutral):
@@ -70,10 +111,11 @@ def test_exponential_step_keeps_equilibria(neutral):
     assert np.abs(r.states - r.states[0]).max() < 1e-12
 
 
-def test_automatic_schedule_is_one_step_at_speed(neutral):
-    """With the wheel spin integrated exponentially, 5 ms samples need one RK4 step above
-    walking pace: the automatic schedule then equals substeps=1 bit for bit."""
-    man = M.step_steer(speed_kph=80, steer_deg=2, duration=1.0)
+@pytest.mark.parametrize("speed_kph", [0.0, 20.0, 80.0])
+def test_automatic_schedule_is_one_step(neutral, speed_kph):
+    """With the wheel spins integrated exponentially, 5 ms samples need one RK4 step at any
+    speed: the automatic schedule equals substeps=1 bit for bit."""
+    man = M.step_steer(speed_kph=speed_kph, steer_deg=2, duration=1.0)
     a = fullcar.simulate(neutral, man, tire="combined")
     b = fullcar.simulate(neutral, man, tire="combined", substeps=1)
     assert np.array_equal(a.states, b.states)

@@ -52,10 +52,23 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
     names: list[str] = []
     amcs = []
     by_vehicle: dict = {}
-    for b, v in enumerate(vehicles):
+    for v in vehicles:
         # one set of controller objects (and so one design) per distinct vehicle
         if id(v) not in by_vehicle:
             by_vehicle[id(v)] = _controllers_for(control, v)
+    ff: list = [None] * nb
+    if tables is not None:
+        # deterministic preview feed-forward of all runs, one parallel call per AMC object
+        groups: dict = {}
+        for b, v in enumerate(vehicles):
+            amc_b = next((c for c in by_vehicle[id(v)] if isinstance(c, AMC)), None)
+            if amc_b is not None and tables[b] is not None:
+                groups.setdefault(id(amc_b), (amc_b, []))[1].append(b)
+        for amc_g, idx in groups.values():
+            for b, f in zip(idx, amc_g.feedforward_tables([tables[b] for b in idx], dt),
+                            strict=True):
+                ff[b] = f
+    for b, v in enumerate(vehicles):
         ctrls = by_vehicle[id(v)]
         block = np.zeros(K.N_CE)
         extra = np.zeros(0)
@@ -79,7 +92,8 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
                 code |= K.CTRL_AMC
                 extra = c.params(dt=dt, model=model, maneuver=maneuver,
                                  static=None if statics is None else statics[b],
-                                 table=None if tables is None else tables[b])
+                                 table=None if tables is None else tables[b],
+                                 feedforward=ff[b])
                 names.append("amc")
                 amc = c
             else:

@@ -242,18 +242,24 @@ class AMC:
                 "G": G, "F": F, "np": npv}
 
     def params(self, *, dt: float, model: str, maneuver=None, static=None, table=None,
-               mode=None) -> np.ndarray:
+               mode=None, feedforward=None) -> np.ndarray:
         """The packed AMC block (layout ``CA_*`` after the ESC block), without the ESC part.
 
         ``static`` = (x_s, x_t) static compressions to subtract (eqs. 88-89; zero on the linear
-        plant); ``table`` (n, 8) the deterministic preview [w, theta_d, phi_d] per sample.
+        plant); ``table`` (n, 8) the deterministic preview [w, theta_d, phi_d] per sample;
+        ``feedforward`` (n, 6) that table already passed through :meth:`feedforward_table`.
         """
         if maneuver is not None and self.preview_time > maneuver.duration:
             raise ValueError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
                              f"maneuver ({maneuver.duration:g} s)")
         d = self.design(dt)
         npv = d["np"]
-        ff = np.zeros((0, K.N_TAB)) if table is None else self.feedforward_table(table, dt)
+        if feedforward is not None:
+            ff = feedforward
+        elif table is not None:
+            ff = self.feedforward_table(table, dt)
+        else:
+            ff = np.zeros((0, K.N_TAB))
         n = K.CA_TAB - K.CA_BASE + ff.size
         out = np.zeros(n)
         o = -K.CA_BASE
@@ -291,6 +297,15 @@ class AMC:
         u_ff = np.empty((z.shape[0], 4))
         K.amc_feedforward(F, z, u_ff)
         return np.column_stack([u_ff, z[:, 6], z[:, 7]])
+
+    def feedforward_tables(self, tables, dt: float) -> list:
+        """:meth:`feedforward_table` for a list of tables of equal length, in one parallel
+        compiled call."""
+        z = np.ascontiguousarray(np.stack(tables), dtype=float)
+        F = np.ascontiguousarray(self.design(dt)["F"])
+        u_ff = np.empty((z.shape[0], z.shape[1], 4))
+        K.amc_feedforward_batch(F, z, u_ff)
+        return [np.column_stack([u_ff[i], z[i, :, 6], z[i, :, 7]]) for i in range(z.shape[0])]
 
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""

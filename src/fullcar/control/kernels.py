@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ..models.layout import S_ROADV
 from ..sim.signals import (
@@ -396,6 +396,14 @@ def lowpass_zero_lag(y, alpha):
         y[i] = y[i - 1] + alpha * (y[i] - y[i - 1])
     for i in range(y.size - 2, -1, -1):
         y[i] = y[i + 1] + alpha * (y[i] - y[i + 1])
+
+
+@njit(cache=True, parallel=True)
+def amc_feedforward_batch(F, Z, OUT):
+    """:func:`amc_feedforward` for every run b of Z (nb, n, 8) into OUT (nb, n, 4), in
+    parallel (each run independent, so the result equals the single calls bit for bit)."""
+    for b in prange(Z.shape[0]):
+        amc_feedforward(F, Z[b], OUT[b])
 
 
 @njit(cache=True)

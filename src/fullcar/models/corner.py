@@ -6,7 +6,7 @@ import math
 
 from numba import njit
 
-from ..tires.kernels import tire_forces
+from ..tires.kernels import TIRE_COMBINED, longitudinal_slope, tire_forces
 from .layout import (
     A_ALPHA,
     A_FACT,
@@ -22,6 +22,7 @@ from .layout import (
     P_CT,
     P_FRICTION,
     P_FZS,
+    P_JW,
     P_MAXBRAKE,
     P_MAXDRIVE,
     P_RO,
@@ -29,31 +30,39 @@ from .layout import (
 )
 
 
-@njit(cache=True)
-def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc):
-    """Slip and tire forces of corner ``i``.
+@njit(cache=True, inline="always")
+def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow):
+    """Slip kinematics of a corner (eqs. 28, 29, 45).
 
     Corner velocity in the yaw frame (u - r y_i, v + r x_i) is rotated into the wheel frame by
     the steer angle delta, given as cd = cos(delta), sd = sin(delta). Slip ratio (eq. 28) and
     slip angle (eq. 29, ISO sign: alpha = delta - atan(v_i/u_i) for forward motion) use
-    max(|u_w|, v_low) as denominator, which
-    regularises the slips at standstill (docs/models.md). Combined-slip inputs follow eq. (45).
-
-    Returns (fx, fy, fxg, fyg, alpha, kappa): wheel-frame forces, ground (yaw-frame) forces
-    (eq. 4), all in N, slip angle in rad and slip ratio.
+    max(|u_w|, v_low) as denominator, which regularises the slips at standstill
+    (docs/models.md). Returns (u_w, den, wr, kappa, alpha, phix, phiy): wheel-frame forward
+    speed and slip denominator (m/s), rolling speed r omega (m/s), slip ratio, slip angle (rad)
+    and the combined-slip inputs of eq. (45).
     """
     ui = u - r * yi
     vi = v + r * xi
     uw = ui * cd + vi * sd
     vw = -ui * sd + vi * cd
-    vlow = p[P_VLOW]
     den = max(abs(uw), vlow)
     alpha = -math.atan(vw / den)
     wr = radius * omega
     slip_v = wr - uw
     kappa = slip_v / max(max(abs(wr), abs(uw)), vlow)
-    phix = slip_v / den
-    phiy = -vw / den
+    return uw, den, wr, kappa, alpha, slip_v / den, -vw / den
+
+
+@njit(cache=True)
+def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc):
+    """Slip (:func:`corner_slips`) and tire forces of corner ``i``.
+
+    Returns (fx, fy, fxg, fyg, alpha, kappa): wheel-frame forces, ground (yaw-frame) forces
+    (eq. 4), all in N, slip angle in rad and slip ratio.
+    """
+    uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
+                                                         p[P_VLOW])
     mu = p[P_FRICTION] * mu_road
     fx, fy = tire_forces(
         tire, fz, p[P_FZS + i], kappa, alpha, phix, phiy, mu, 0.0, p[P_CT + i], p[P_CA + i], tc
@@ -61,6 +70,32 @@ def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, 
     fxg = fx * cd - fy * sd
     fyg = fx * sd + fy * cd
     return fx, fy, fxg, fyg, alpha, kappa
+
+
+@njit(cache=True)
+def spin_stiffness(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, cmd, p, tc):
+    """Local stiffness of wheel i's spin, lambda = -d(omega')/d(omega), 1/s, of eq. (21):
+    (r dFx/domega - dtau/domega) / J_w with the tire's slope (:func:`longitudinal_slope`) and the
+    brake and rolling-resistance fade of :func:`wheel_torque`. Negative past the tire's peak."""
+    uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
+                                                         p[P_VLOW])
+    mu = p[P_FRICTION] * mu_road
+    slope = longitudinal_slope(tire, fz, p[P_FZS + i], kappa, phix, phiy, mu, p[P_CT + i], tc)
+    if tire == TIRE_COMBINED:
+        dslip = radius / den
+    else:
+        dk = max(max(abs(wr), abs(uw)), p[P_VLOW])
+        dslip = radius / dk
+        if abs(wr) >= abs(uw) and abs(wr) >= p[P_VLOW]:
+            dslip -= kappa * radius * (1.0 if wr >= 0.0 else -1.0) / dk
+    dtau = 0.0
+    w_eps = p[P_VLOW] / p[P_RO]
+    if abs(omega) < w_eps:
+        if cmd < 0.0:
+            dtau = max(cmd, -p[P_MAXBRAKE]) / w_eps
+        if p[P_CRR] > 0.0 and fz > 0.0:
+            dtau -= p[P_CRR] * fz * radius / w_eps
+    return (radius * slope * dslip - dtau) / p[P_JW]
 
 
 @njit(cache=True)

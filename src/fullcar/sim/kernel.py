@@ -20,6 +20,7 @@ from ..control.kernels import (
     O_YAW_RATE_REF,
     control_step,
 )
+from ..models.corner import spin_stiffness
 from ..models.full14 import rhs14
 from ..models.horizontal7 import rhs7h
 from ..models.layout import (
@@ -59,13 +60,10 @@ from ..models.layout import (
     N_AUX,
     N_STAGE,
     OMEGA,
-    P_CT,
-    P_FZS,
-    P_JW,
-    P_KT,
     P_RO,
     P_VLOW,
     P_XI,
+    P_XT0,
     P_YI,
     PITCH,
     PITCH_RATE,
@@ -90,7 +88,6 @@ from ..models.layout import (
     W,
 )
 from ..models.vertical7 import rhs7v
-from ..tires.kernels import TIRE_LINEAR, pacejka_x_bcd
 from .signals import (
     G_ALPHA,
     G_AX,
@@ -144,10 +141,9 @@ EVENT_KINDS = {EV_NAN: "nan", EV_ROLL: "roll_limit", EV_PITCH: "pitch_limit",
 
 # limits array layout: roll and pitch limits (rad), lift-off time (s), the lateral/yaw slip
 # stiffness coefficient (lambda * speed, m/s^2), the speed-independent stiffest rate (wheel hop,
-# 1/s) used to schedule sub-steps, the |h lambda| allowed for RK4 stability and the
-# |h lambda| allowed on the exponentially integrated wheel spin (an accuracy bound)
-LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_LAT_COEF, LIM_RATE0, LIM_STAB, LIM_SPIN = range(7)
-N_LIMITS = 7
+# 1/s) used to schedule sub-steps, and the |h lambda| allowed for RK4 stability
+LIM_ROLL, LIM_PITCH, LIM_LIFTOFF_TIME, LIM_LAT_COEF, LIM_RATE0, LIM_STAB = range(6)
+N_LIMITS = 6
 
 # event record layout: kind, time, value, samples simulated
 E_KIND, E_TIME, E_VALUE, E_NVALID = 0, 1, 2, 3
@@ -312,48 +308,25 @@ def _accumulate(k, row, mt):
 
 @njit(cache=True)
 def auto_substeps(dt, x, model, tire, p, tc, limits):
-    """Number of RK4 sub-steps for the next sample.
+    """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
 
-    Stability: the stiffest modes left to classic RK4 are the lateral and yaw slip modes,
-    lambda ~ C_y,total (1/m_T + x_i^2/J_z) / max(u_min, v_low) (LIM_LAT_COEF / speed), and the
-    wheel hop (LIM_RATE0); h lambda <= LIM_STAB. Accuracy: the wheel spins are integrated
-    exponentially (:func:`_spin_rates`), which is stable at any step but loses accuracy in
-    quasi-static braking when h lambda_spin is large, so h lambda_spin <= LIM_SPIN with
-    lambda_spin = C(1.1 F_z,max) r_o^2 / (J_w max(u_min, v_low)). Both bounds are mild above
-    walking pace: a 5 ms sample is one step from about 30 km/h (docs/models.md).
+    The wheel spins are integrated exponentially with their local stiffness
+    (:func:`_spin_rates`), stable and accurate at any step, so the stiffest modes left to classic
+    RK4 are the lateral and yaw slip modes, lambda ~ C_y,total (1/m_T + x_i^2/J_z) /
+    max(u_min, v_low) (LIM_LAT_COEF / speed), and the wheel hop (LIM_RATE0). A 5 ms sample is one
+    step at any speed for the presets (docs/models.md).
     """
     if model == MODEL_7V:
         return max(1, int(math.ceil(dt * limits[LIM_RATE0] / limits[LIM_STAB])))
-    fz = 0.0
     if model == MODEL_14:
         u_min = abs(x[U]) - abs(x[YAW_RATE]) * 1.0
-        for i in range(4):
-            f = p[P_KT + i] * x[XT + i]
-            if f > fz:
-                fz = f
     else:
         u_min = abs(x[H_U]) - abs(x[H_YAW_RATE]) * 1.0
-        for i in range(4):
-            if p[P_FZS + i] > fz:
-                fz = p[P_FZS + i]
     vlow = p[P_VLOW]
     if not (u_min > vlow):
         u_min = vlow
     lam = limits[LIM_LAT_COEF] / u_min + limits[LIM_RATE0]
     n = int(math.ceil(dt * lam / limits[LIM_STAB]))
-    fz *= 1.1
-    if tire == TIRE_LINEAR:
-        c = 0.0
-        for i in range(4):
-            ci = p[P_CT + i] * fz / p[P_FZS + i]
-            if ci > c:
-                c = ci
-    else:
-        c = pacejka_x_bcd(fz, tc)[2] * 100.0
-    lam_spin = c * p[P_RO] * p[P_RO] / (p[P_JW] * u_min)
-    n_spin = int(math.ceil(dt * lam_spin / limits[LIM_SPIN]))
-    if n_spin > n:
-        n = n_spin
     if n < 1:
         n = 1
     return n
@@ -383,53 +356,67 @@ def _phis(z):
 
 
 @njit(cache=True)
-def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam):
-    """Linear part -lambda_i of the four wheel-spin equations for the exponential integrator.
+def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
+    """Linear parts and coordinates of the four wheel-spin modes for the exponential step.
 
-    lambda_i = C(F_z,i) r_i^2 / (J_w max(|u_w,i|, v_low)) is the zero-slip stiffness of the
-    wheel against its tire (eqs. 21, 28, 45: the magic formula is steepest at zero slip, so this
-    bounds the true rate from above), from the loads of the last right-hand side (aux) with a
-    10 % margin. Writes the state indices of the wheel speeds into widx (4,) and lambda into lam
-    (4,), 1/s. Returns False for a plant without wheels.
+    The stiff coordinate of wheel i is its slip velocity with the geometry frozen at the step
+    start, sigma_i = R_i omega_i - (cos d_i (u - r y_i) + sin d_i (v + r x_i)), i.e.
+    sigma_i = tw_i omega_i - tu_i u - tv_i v + tr_i r (eqs. 28, 45: R_i the loaded radius, d_i the
+    steer angle of the corner). It is a linear change of variables, constant over the step, so the
+    method stays one Runge-Kutta scheme; in sigma the forcing of the stiff mode is the slowly
+    varying slip equilibrium rather than the vehicle's deceleration, which keeps the stages
+    accurate in quasi-static braking. lambda_i is the wheel's local spin stiffness
+    (:func:`fullcar.models.corner.spin_stiffness`: tire slope and brake fade) at the step start,
+    loads from the last right-hand side (aux). Writes widx (4,) state indices of the wheel
+    speeds, lam (4,) 1/s, tw, tu, tv, tr (4,).
+    Returns the state indices (iu, iv, ir) of u, v, r, or iu = -1 for a plant without wheels.
     """
     if model == MODEL_7V:
-        return False
+        return -1, -1, -1
     if model == MODEL_14:
-        u = x[U]
-        v = x[V]
-        r = x[YAW_RATE]
+        iu = U
+        iv = V
+        ir = YAW_RATE
         o = OMEGA
     else:
-        u = x[H_U]
-        v = x[H_V]
-        r = x[H_YAW_RATE]
+        iu = H_U
+        iv = H_V
+        ir = H_YAW_RATE
         o = H_OMEGA
+    u = x[iu]
+    v = x[iv]
+    r = x[ir]
     delta = s[S_STEER]
     cd = math.cos(delta)
     sd = math.sin(delta)
-    vlow = p[P_VLOW]
     for i in range(4):
         widx[i] = o + i
-        ui = u - r * p[P_YI + i]
-        vi = v + r * p[P_XI + i]
-        if i < 2:
-            uw = ui * cd + vi * sd
-        else:
-            uw = ui
-        den = max(abs(uw), vlow)
-        fz = 1.1 * aux[A_FZ + i]
-        if fz <= 0.0:
-            lam[i] = 0.0
-            continue
-        if tire == TIRE_LINEAR:
-            c = p[P_CT + i] * fz / p[P_FZS + i]
-        else:
-            c = pacejka_x_bcd(fz, tc)[2] * 100.0
-        if c < 0.0:
-            c = 0.0
+        xi = p[P_XI + i]
+        yi = p[P_YI + i]
+        c = cd if i < 2 else 1.0
+        sn = sd if i < 2 else 0.0
         radius = p[P_RO] - (x[XT + i] if model == MODEL_14 and x[XT + i] > 0.0 else 0.0)
-        lam[i] = c * radius * radius / (p[P_JW] * den)
-    return True
+        if model == MODEL_7H:
+            radius = p[P_RO] - p[P_XT0 + i]
+        tw[i] = radius
+        tu[i] = c
+        tv[i] = sn
+        tr[i] = c * yi - sn * xi
+        lam[i] = spin_stiffness(i, tire, u, v, r, xi, yi, c, sn, aux[A_FZ + i], radius,
+                                x[o + i], s[S_MU + i], s[S_TORQUE + i], p, tc)
+    return iu, iv, ir
+
+
+@njit(cache=True, inline="always")
+def _sigma(y, i, widx, tw, tu, tv, tr, iu, iv, ir):
+    """Slip-velocity coordinate of wheel i (see :func:`_spin_rates`) of a state or derivative."""
+    return tw[i] * y[widx[i]] - tu[i] * y[iu] - tv[i] * y[iv] + tr[i] * y[ir]
+
+
+@njit(cache=True, inline="always")
+def _set_omega(y, i, sig, widx, tw, tu, tv, tr, iu, iv, ir):
+    """Write the wheel speed of wheel i into y so that its slip coordinate equals sig."""
+    y[widx[i]] = (sig + tu[i] * y[iu] + tv[i] * y[iv] - tr[i] * y[ir]) / tw[i]
 
 
 @njit(cache=True)
@@ -474,6 +461,11 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
     xb = np.zeros(4)
     xc = np.zeros(4)
     xw = np.zeros(4)
+    sg0 = np.zeros(4)
+    tw = np.ones(4)
+    tu = np.zeros(4)
+    tv = np.zeros(4)
+    tr = np.zeros(4)
     h = dt
     hint = 0
     lift = 0
@@ -544,9 +536,11 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             if jsub > 0:
                 hint = _stage_inputs(ts, tt, tab, hint, cout, s)
                 _rhs(model, x, s, p, tire, tc, lin, k1, aux)
-            # exponential RK4 (Krogstad 2005) on the wheel spins with the linear part -lambda_i;
-            # classic RK4 on every other state (the same method with a zero linear part)
-            spin = _spin_rates(model, tire, x, s, p, tc, aux, widx, lam)
+            # exponential RK4 (Krogstad 2005) on the wheels' slip coordinates sigma with the
+            # linear part -lambda_i; classic RK4 on every other state (the same method with a
+            # zero linear part); the wheel speeds follow from sigma and the stage's u, v, r
+            iu, iv, ir = _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr)
+            spin = iu >= 0
             if spin:
                 for i in range(4):
                     z = -lam[i] * h
@@ -561,46 +555,43 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
                     cf1[i] = h * (p1 - 3.0 * p2 + 4.0 * p3)
                     cf2[i] = h * (p2 - 2.0 * p3)
                     cf3[i] = h * (4.0 * p3 - p2)
+                    sg0[i] = _sigma(x, i, widx, tw, tu, tv, tr, iu, iv, ir)
             hint = _stage_inputs(ts + 0.5 * h, tt, tab, hint, cout, s)
             for c in range(nx):
                 xt[c] = x[c] + 0.5 * h * k1[c]
             if spin:
                 for i in range(4):
-                    j = widx[i]
-                    n1[i] = k1[j] + lam[i] * x[j]
-                    xa[i] = ce2[i] * x[j] + ca[i] * n1[i]
-                    xt[j] = xa[i]
+                    n1[i] = _sigma(k1, i, widx, tw, tu, tv, tr, iu, iv, ir) + lam[i] * sg0[i]
+                    xa[i] = ce2[i] * sg0[i] + ca[i] * n1[i]
+                    _set_omega(xt, i, xa[i], widx, tw, tu, tv, tr, iu, iv, ir)
             _rhs(model, xt, s, p, tire, tc, lin, k2, aux)
             for c in range(nx):
                 xt[c] = x[c] + 0.5 * h * k2[c]
             if spin:
                 for i in range(4):
-                    j = widx[i]
-                    n2[i] = k2[j] + lam[i] * xa[i]
-                    xb[i] = ce2[i] * x[j] + ca[i] * n1[i] + cb[i] * (n2[i] - n1[i])
-                    xt[j] = xb[i]
+                    n2[i] = _sigma(k2, i, widx, tw, tu, tv, tr, iu, iv, ir) + lam[i] * xa[i]
+                    xb[i] = ce2[i] * sg0[i] + ca[i] * n1[i] + cb[i] * (n2[i] - n1[i])
+                    _set_omega(xt, i, xb[i], widx, tw, tu, tv, tr, iu, iv, ir)
             _rhs(model, xt, s, p, tire, tc, lin, k3, aux)
             hint = _stage_inputs(ts + h, tt, tab, hint, cout, s)
             for c in range(nx):
                 xt[c] = x[c] + h * k3[c]
             if spin:
                 for i in range(4):
-                    j = widx[i]
-                    n3[i] = k3[j] + lam[i] * xb[i]
-                    xc[i] = ce1[i] * x[j] + cc1[i] * n1[i] + cc2[i] * (n3[i] - n1[i])
-                    xt[j] = xc[i]
+                    n3[i] = _sigma(k3, i, widx, tw, tu, tv, tr, iu, iv, ir) + lam[i] * xb[i]
+                    xc[i] = ce1[i] * sg0[i] + cc1[i] * n1[i] + cc2[i] * (n3[i] - n1[i])
+                    _set_omega(xt, i, xc[i], widx, tw, tu, tv, tr, iu, iv, ir)
             _rhs(model, xt, s, p, tire, tc, lin, k4, aux)
             if spin:
                 for i in range(4):
-                    j = widx[i]
-                    n4 = k4[j] + lam[i] * xc[i]
-                    xw[i] = ce1[i] * x[j] + cf1[i] * n1[i] + 2.0 * cf2[i] * (n2[i] + n3[i]) \
+                    n4 = _sigma(k4, i, widx, tw, tu, tv, tr, iu, iv, ir) + lam[i] * xc[i]
+                    xw[i] = ce1[i] * sg0[i] + cf1[i] * n1[i] + 2.0 * cf2[i] * (n2[i] + n3[i]) \
                         + cf3[i] * n4
             for c in range(nx):
                 x[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
             if spin:
                 for i in range(4):
-                    x[widx[i]] = xw[i]
+                    _set_omega(x, i, xw[i], widx, tw, tu, tv, tr, iu, iv, ir)
 
 
 @njit(cache=True, parallel=True)

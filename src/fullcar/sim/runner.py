@@ -49,7 +49,6 @@ MAX_DT = 0.05
 _RELAX = 0.5
 _CHUNK = 512  # runs per chunk for metrics-only batches with controllers
 STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
-SPIN_ACCURACY = 10.0  # |h lambda| allowed on the exponentially integrated wheel spin
 
 
 @dataclass(frozen=True)
@@ -231,7 +230,6 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         _lateral_coef(v, tire, tm) for v in vehicles)
     lim[KN.LIM_RATE0] = max(_vertical_rate(v) for v in vehicles) if model != "7dof-h" else 0.0
     lim[KN.LIM_STAB] = STABILITY_LIMIT
-    lim[KN.LIM_SPIN] = SPIN_ACCURACY
     if substeps is None:
         nsub = 0
     else:

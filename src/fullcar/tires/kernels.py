@@ -41,6 +41,16 @@ def _magic(b, c, d, e, x):
     return d * math.sin(c * math.atan(bx * (1.0 - e) + e * math.atan(bx)))
 
 
+@njit(cache=True, inline="always")
+def _magic_slope(b, c, d, e, x):
+    """d/dx of the magic formula at x (formula units): D cos(C theta) C psi' / (1 + psi^2)
+    with psi = B(1-E)x + E atan(Bx), theta = atan(psi)."""
+    bx = b * x
+    psi = bx * (1.0 - e) + e * math.atan(bx)
+    dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
+    return d * math.cos(c * math.atan(psi)) * c * dpsi / (1.0 + psi * psi)
+
+
 @njit(cache=True)
 def pacejka_x_bcd(fz_n, tc):
     """Longitudinal C, D (N) and slope B*C*D (N per percent) at load ``fz_n`` (N), mu = 1."""
@@ -145,6 +155,32 @@ def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
         return 0.0, 0.0
     ratio = fz / fz_static
     return ratio * c_t * kappa, ratio * c_a * alpha
+
+
+@njit(cache=True)
+def longitudinal_slope(code, fz, fz_static, kappa, phix, phiy, mu, c_t, tc):
+    """dFx/d(slip) at the given slips, N per unit slip: with respect to kappa for the linear and
+    pure-slip models, to phix (the combined model's longitudinal slip, eq. 45) for the combined
+    one. Derivative of :func:`tire_forces`'s Fx (eqs. 26, 35-40, 43-46); zero camber. Used for
+    the exponential integration of the wheel spins (the local stiffness of a wheel against its
+    tire). fz <= 0 gives 0."""
+    if fz <= 0.0:
+        return 0.0
+    if code == TIRE_LINEAR:
+        return mu * fz / fz_static * c_t
+    cx, dx, bcdx, ex = pacejka_x_bcd(fz, tc)
+    dx *= mu
+    if dx <= 0.0 or bcdx <= 0.0:
+        return 0.0
+    bx = bcdx / (cx * dx)
+    if code == TIRE_PACEJKA:
+        return PERCENT * _magic_slope(bx, cx, dx, ex, kappa * PERCENT)
+    phi = math.sqrt(phix * phix + phiy * phiy)
+    if phi < 1e-12:
+        return bcdx * PERCENT
+    gx = _magic(bx, cx, dx, ex, phi * PERCENT) / phi
+    c2 = phix * phix / (phi * phi)
+    return gx * (1.0 - c2) + c2 * PERCENT * _magic_slope(bx, cx, dx, ex, phi * PERCENT)
 
 
 @njit(cache=True)
