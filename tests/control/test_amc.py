@@ -153,3 +153,25 @@ def test_rate_and_hold_modes_run(neutral):
     for mode in ("rate", "hold"):
         r = fullcar.simulate(neutral, m, control=AMC(neutral, preview=mode))
         assert r.ok and r["roll"][-1] < 0
+
+
+@pytest.mark.parametrize("preview_time", [0.0, 0.005, 0.3])
+def test_feedforward_recursion_equals_the_preview_sum(neutral, preview_time):
+    """The compiled backward recursion for the deterministic feed-forward equals the definition
+    u_ff(k) = sum_{s < np} F_s z(k+1+s) + F_np z(k+np) (samples past the end held)."""
+    amc = AMC(neutral, preview_time=preview_time)
+    d = amc.design(0.005)
+    F, npv = d["F"], d["np"]
+    rng = np.random.default_rng(3)
+    n = 150
+    z = rng.normal(size=(n, 8)) * np.array([0.1, 0.1, 0.1, 0.1, 3000, 2000, 0.1, 0.2])
+    want = np.zeros((n, 4))
+    for k in range(n):
+        for st in range(npv + 1):
+            kk = min(k + (st + 1 if st < npv else npv), n - 1)
+            want[k] += F[st] @ z[kk]
+    got = amc.feedforward_table(z, 0.005)
+    assert got.shape == (n, 6)
+    scale = np.abs(want).max()
+    assert np.abs(got[:, :4] - want).max() < 1e-10 * scale
+    np.testing.assert_array_equal(got[:, 4:], z[:, 6:])

@@ -236,10 +236,16 @@ class AMC:
             F[j] = K4 @ M @ G
             M = M @ Acl.T
         F[npv] = K4 @ M @ np.linalg.solve(np.eye(n) - Acl.T, G)
+        S = np.zeros((n, n))
+        An = np.eye(n)
+        for _ in range(npv):
+            S += An
+            An = An @ Acl.T
         return {"A1": A1f, "B1": B1f, "D1": D1f, "Q": Qf, "R": R, "N1": N1f, "N2": N2f,
                 "M1": M1, "M2": M2, "T": T, "P": P, "K1": Kc @ T.T, "K3": K3, "K4": K4,
                 "Acl_c": Acl, "A1_c": A1, "B1_c": B1, "D1_c": D1, "Q_c": Q, "N1_c": N1,
-                "G": G, "F": F, "np": npv}
+                "G": G, "F": F, "np": npv, "A_pre": np.ascontiguousarray(Acl.T), "A_np": An,
+                "S_pre": S}
 
     def params(self, *, dt: float, model: str, maneuver=None, static=None, table=None,
                mode=None, feedforward=None) -> np.ndarray:
@@ -288,23 +294,24 @@ class AMC:
         out[o + K.CA_TAB :] = ff.ravel()
         return out
 
+    def _ff_args(self, dt: float) -> tuple:
+        d = self.design(dt)
+        return (np.ascontiguousarray(d["K4"]), d["A_pre"], np.ascontiguousarray(d["G"]),
+                np.ascontiguousarray(d["A_np"]), np.ascontiguousarray(d["S_pre"]),
+                np.ascontiguousarray(d["F"][d["np"]]), d["np"])
+
     def feedforward_table(self, table, dt: float) -> np.ndarray:
         """Per-sample preview feed-forward for known future disturbances, shape (n, 6):
         u_ff(k) = sum_j F_j z(k+1+j) + F_tail z(k+Np) (4 columns, samples past the end hold the
         last row), then theta_d(k) and phi_d(k) from the table (n, 8)."""
-        z = np.ascontiguousarray(table, dtype=float)
-        F = np.ascontiguousarray(self.design(dt)["F"])
-        u_ff = np.empty((z.shape[0], 4))
-        K.amc_feedforward(F, z, u_ff)
-        return np.column_stack([u_ff, z[:, 6], z[:, 7]])
+        return self.feedforward_tables([table], dt)[0]
 
     def feedforward_tables(self, tables, dt: float) -> list:
         """:meth:`feedforward_table` for a list of tables of equal length, in one parallel
         compiled call."""
         z = np.ascontiguousarray(np.stack(tables), dtype=float)
-        F = np.ascontiguousarray(self.design(dt)["F"])
         u_ff = np.empty((z.shape[0], z.shape[1], 4))
-        K.amc_feedforward_batch(F, z, u_ff)
+        K.amc_feedforward_batch(*self._ff_args(dt), z, u_ff)
         return [np.column_stack([u_ff[i], z[i, :, 6], z[i, :, 7]]) for i in range(z.shape[0])]
 
     def filter_alpha(self, dt: float) -> float:

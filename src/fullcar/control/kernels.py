@@ -399,29 +399,63 @@ def lowpass_zero_lag(y, alpha):
 
 
 @njit(cache=True, parallel=True)
-def amc_feedforward_batch(F, Z, OUT):
+def amc_feedforward_batch(K4, A, G, ANp, S, Ft, npv, Z, OUT):
     """:func:`amc_feedforward` for every run b of Z (nb, n, 8) into OUT (nb, n, 4), in
     parallel (each run independent, so the result equals the single calls bit for bit)."""
     for b in prange(Z.shape[0]):
-        amc_feedforward(F, Z[b], OUT[b])
+        amc_feedforward(K4, A, G, ANp, S, Ft, npv, Z[b], OUT[b])
 
 
 @njit(cache=True)
-def amc_feedforward(F, z, out):
+def amc_feedforward(K4, A, G, ANp, S, Ft, npv, z, out):
     """Preview feed-forward along a known disturbance table z (n, 8) into out (n, 4):
-    u_ff(k) = sum_{s < np} F[s] z(k+1+s) + F[np] z(k+np), samples past the end held
-    (docs/amc.md). F has shape (np + 1, 4, 8)."""
+    u_ff(k) = sum_{s < np} F_s z(k+1+s) + F_np z(k+np), F_s = K4 A^s G, samples past the end
+    held (docs/amc.md). Evaluated by the backward recursion c(k) = G z(k+1) + A c(k+1) -
+    A^np G z(k+1+np), u_ff(k) = K4 c(k) + F_np z(k+np), so a sample costs O(n_c^2) instead of
+    O(np x 4 x 8). K4 (4, n_c), A = Acl' (n_c, n_c), G (n_c, 8), ANp = A^np, S = sum_{s<np} A^s,
+    Ft = F_np (4, 8)."""
     n = z.shape[0]
-    npv = F.shape[0] - 1
-    for k in range(n):
+    nc = A.shape[0]
+    c = np.zeros(nc)
+    cn = np.empty(nc)
+    y = np.empty(nc)
+    yl = np.empty(nc)
+    for k in range(n - 1, -1, -1):
+        if npv > 0:
+            if k == n - 1:
+                # every window sample is past the end: c = S G z(n-1)
+                for i in range(nc):
+                    acc = 0.0
+                    for j in range(N_Z):
+                        acc += G[i, j] * z[n - 1, j]
+                    y[i] = acc
+                for i in range(nc):
+                    acc = 0.0
+                    for j in range(nc):
+                        acc += S[i, j] * y[j]
+                    c[i] = acc
+            else:
+                kl = min(k + 1 + npv, n - 1)
+                for i in range(nc):
+                    a1 = 0.0
+                    a2 = 0.0
+                    for j in range(N_Z):
+                        a1 += G[i, j] * z[k + 1, j]
+                        a2 += G[i, j] * z[kl, j]
+                    y[i] = a1
+                    yl[i] = a2
+                for i in range(nc):
+                    acc = y[i]
+                    for j in range(nc):
+                        acc += A[i, j] * c[j] - ANp[i, j] * yl[j]
+                    cn[i] = acc
+                for i in range(nc):
+                    c[i] = cn[i]
+        kk = min(k + npv, n - 1)
         for i in range(4):
-            out[k, i] = 0.0
-        for st in range(npv + 1):
-            kk = k + (st + 1 if st < npv else npv)
-            if kk > n - 1:
-                kk = n - 1
-            for i in range(4):
-                acc = 0.0
-                for j in range(N_Z):
-                    acc += F[st, i, j] * z[kk, j]
-                out[k, i] += acc
+            acc = 0.0
+            for j in range(nc):
+                acc += K4[i, j] * c[j]
+            for j in range(N_Z):
+                acc += Ft[i, j] * z[kk, j]
+            out[k, i] = acc
