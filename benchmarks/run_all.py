@@ -61,7 +61,7 @@ def main() -> None:
     for tire, ctrl, label in cases:
         r = fullcar.simulate(car, man, tire=tire, control=ctrl)
         t = best(lambda tire=tire, ctrl=ctrl: fullcar.simulate(car, man, tire=tire,
-                                                              control=ctrl), n=5)
+                                                              control=ctrl), n=9)
         passes = r.meta.get("preview_passes")
         extra = f", {passes} passes" if passes else ""
         line(f"14-DOF, {tire}, control {label}{extra}",
@@ -78,12 +78,15 @@ def main() -> None:
             if nb == 10000 and label != "ESC":
                 continue
             inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, nb)]
-            t0 = time.perf_counter()
-            fullcar.simulate(car, man, tire="combined", control=ctrl, initial=inis,
-                             log="metrics")
-            t = time.perf_counter() - t0
-            line(f"{label}: {nb:6d} runs", f"{t:8.3f} s  {nb * 10 / t:10,.0f} vehicle-s/s  "
-                 f"({t / nb * 1e3:.2f} ms per run)")
+            t = float("inf")
+            for _ in range(3 if nb <= 100 else 1):
+                t0 = time.perf_counter()
+                res = fullcar.simulate(car, man, tire="combined", control=ctrl, initial=inis,
+                                       log="metrics")
+                t = min(t, time.perf_counter() - t0)
+            sim = sum(r.metrics["final_time"] for r in res)
+            line(f"{label}: {nb:6d} runs", f"{t:8.3f} s  {sim / t:10,.0f} vehicle-s/s  "
+                 f"({t / nb * 1e3:.2f} ms per run; {sim / nb:.1f} s simulated per run)")
     inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, 400)]
     for label, ctrl in (("ESC", "esc"), ("ESC+AMC rate", esc_amc(car, "rate"))):
         times = {}
@@ -113,8 +116,8 @@ def main() -> None:
             t = time.perf_counter() - t0
             simulated = sum(r.metrics["final_time"] for r in res)
             line(f"1,681 runs x {dur:g} s, {label} preview",
-                 f"{t:8.2f} s  ({1681 * dur / t:,.0f} vehicle-s/s; "
-                 f"{simulated / t:,.0f} counting early stops)")
+                 f"{t:8.2f} s  ({simulated / t:,.0f} vehicle-s/s simulated; "
+                 f"{simulated / (1681 * dur) * 100:.0f} % of the runs' time before events)")
     print("   stability maps (fullcar.analysis.stability_map, 2.5 s criterion, Pacejka tires)")
     for ctrl in (None, "esc+amc"):
         t0 = time.perf_counter()

@@ -84,7 +84,7 @@ def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
     lin = np.zeros((1, 1))
     aux = np.zeros(L.N_AUX)
     dx = np.empty(x.size)
-    KN._rhs(KN.MODEL_14, x, s, p, code, tc, lin, dx, aux)
+    KN._rhs(KN.MODEL_14, x, s, p, code, tc, lin, dx, aux, False, True)
     widx = np.zeros(4, dtype=np.int64)
     lam, tw, tu, tv, tr = (np.zeros(4) for _ in range(5))
     KN._spin_rates(KN.MODEL_14, code, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr)

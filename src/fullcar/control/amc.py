@@ -105,6 +105,7 @@ _DESIGNS: dict = {}
 """Designs by (vehicle, weights, discretization, preview time, dt): all inputs are frozen, so a
 design is computed once per process (oldest dropped beyond ``_DESIGN_CACHE_SIZE``)."""
 _DESIGN_CACHE_SIZE = 64
+_R_EIGENVALUES: dict = {}  # eigenvalues of R by (vehicle, weights), for the singularity check
 
 
 class AMC:
@@ -178,8 +179,13 @@ class AMC:
         self.iterations = iterations
         self.tolerance = tolerance
         discretize(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), 1.0, discretization)
-        R = cost_matrices(*linear_matrices(vehicle), self.weights.rho())[1]
-        ev = np.linalg.eigvalsh(0.5 * (R + R.T))
+        ev = _R_EIGENVALUES.get((vehicle, self.weights))
+        if ev is None:
+            R = cost_matrices(*linear_matrices(vehicle), self.weights.rho())[1]
+            ev = np.linalg.eigvalsh(0.5 * (R + R.T))
+            if len(_R_EIGENVALUES) >= _DESIGN_CACHE_SIZE:
+                _R_EIGENVALUES.pop(next(iter(_R_EIGENVALUES)))
+            _R_EIGENVALUES[(vehicle, self.weights)] = ev
         if ev.min() <= 1e-12 * max(ev.max(), 1e-300):
             raise ValueError(f"AMC weights make R singular (eigenvalues {ev}); the control-force "
                              f"weight 'force' (rho_14..17) = {self.weights.force:g} must be > 0")

@@ -6,7 +6,7 @@ import math
 
 from numba import njit
 
-from ..tires.kernels import TIRE_COMBINED, longitudinal_slope, tire_forces
+from ..tires.kernels import TIRE_COMBINED, tire_forces_slope
 from .layout import (
     A_ALPHA,
     A_FACT,
@@ -22,7 +22,6 @@ from .layout import (
     P_CT,
     P_FRICTION,
     P_FZS,
-    P_JW,
     P_MAXBRAKE,
     P_MAXDRIVE,
     P_RO,
@@ -55,47 +54,37 @@ def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow):
 
 
 @njit(cache=True)
-def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc):
+def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc,
+                  want=False):
     """Slip (:func:`corner_slips`) and tire forces of corner ``i``.
 
-    Returns (fx, fy, fxg, fyg, alpha, kappa): wheel-frame forces, ground (yaw-frame) forces
-    (eq. 4), all in N, slip angle in rad and slip ratio.
+    Returns (fx, fy, fxg, fyg, alpha, kappa, dfxw): wheel-frame forces, ground (yaw-frame) forces
+    (eq. 4), all in N, slip angle in rad, slip ratio and, if ``want``, R dFx/domega (N s: the
+    tire's resistance to a change of wheel speed, the slip slope of the tire model times the
+    slip's derivative; 0 otherwise).
     """
+    vlow = p[P_VLOW]
     uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
-                                                         p[P_VLOW])
+                                                         vlow)
     mu = p[P_FRICTION] * mu_road
-    fx, fy = tire_forces(
-        tire, fz, p[P_FZS + i], kappa, alpha, phix, phiy, mu, 0.0, p[P_CT + i], p[P_CA + i], tc
+    fx, fy, dfx = tire_forces_slope(
+        tire, fz, p[P_FZS + i], kappa, alpha, phix, phiy, mu, 0.0, p[P_CT + i], p[P_CA + i], tc,
+        want
     )
     fxg = fx * cd - fy * sd
     fyg = fx * sd + fy * cd
-    return fx, fy, fxg, fyg, alpha, kappa
-
-
-@njit(cache=True)
-def spin_stiffness(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, cmd, p, tc):
-    """Local stiffness of wheel i's spin, lambda = -d(omega')/d(omega), 1/s, of eq. (21):
-    (r dFx/domega - dtau/domega) / J_w with the tire's slope (:func:`longitudinal_slope`) and the
-    brake and rolling-resistance fade of :func:`wheel_torque`. Negative past the tire's peak."""
-    uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
-                                                         p[P_VLOW])
-    mu = p[P_FRICTION] * mu_road
-    slope = longitudinal_slope(tire, fz, p[P_FZS + i], kappa, phix, phiy, mu, p[P_CT + i], tc)
-    if tire == TIRE_COMBINED:
-        dslip = radius / den
-    else:
-        dk = max(max(abs(wr), abs(uw)), p[P_VLOW])
-        dslip = radius / dk
-        if abs(wr) >= abs(uw) and abs(wr) >= p[P_VLOW]:
-            dslip -= kappa * radius * (1.0 if wr >= 0.0 else -1.0) / dk
-    dtau = 0.0
-    w_eps = p[P_VLOW] / p[P_RO]
-    if abs(omega) < w_eps:
-        if cmd < 0.0:
-            dtau = max(cmd, -p[P_MAXBRAKE]) / w_eps
-        if p[P_CRR] > 0.0 and fz > 0.0:
-            dtau -= p[P_CRR] * fz * radius / w_eps
-    return (radius * slope * dslip - dtau) / p[P_JW]
+    dfxw = 0.0
+    if want:
+        if tire == TIRE_COMBINED:
+            dslip = radius / den  # d(phix)/d(omega)
+        else:
+            # d(kappa)/d(omega) with kappa = slip_v / max(|r omega|, |u_w|, v_low)
+            dk = max(max(abs(wr), abs(uw)), vlow)
+            dslip = radius / dk
+            if abs(wr) >= abs(uw) and abs(wr) >= vlow:
+                dslip -= kappa * radius * (1.0 if wr >= 0.0 else -1.0) / dk
+        dfxw = radius * dfx * dslip
+    return fx, fy, fxg, fyg, alpha, kappa, dfxw
 
 
 @njit(cache=True)
@@ -122,9 +111,25 @@ def wheel_torque(cmd, omega, fz, radius, p):
     return tau
 
 
+@njit(cache=True)
+def wheel_torque_slope(cmd, omega, fz, radius, p):
+    """d(tau)/d(omega) of :func:`wheel_torque`, N m s: the brake and rolling-resistance fade
+    below v_low / r_o (0 above it and for drive torques)."""
+    w_eps = p[P_VLOW] / p[P_RO]
+    if abs(omega) >= w_eps:
+        return 0.0
+    d = 0.0
+    if cmd < 0.0:
+        d = max(cmd, -p[P_MAXBRAKE]) / w_eps
+    if p[P_CRR] > 0.0 and fz > 0.0:
+        d -= p[P_CRR] * fz * radius / w_eps
+    return d
+
+
 @njit(cache=True, inline="always")
 def store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, fact):
-    """Write corner i's loads, forces, slips, torque and active force into the aux outputs."""
+    """Write corner i's loads, forces, slips, torque and active force into the aux outputs
+    (the wheel-speed slope A_DFXW is written by the caller when computed)."""
     aux[A_FZ + i] = fz
     aux[A_FX + i] = fx
     aux[A_FY + i] = fy

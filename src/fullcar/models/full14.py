@@ -33,6 +33,7 @@ from .corner import corner_forces, load_corner, store_corner, wheel_torque
 from .layout import (
     A_AX,
     A_AY,
+    A_DFXW,
     A_MX,
     A_MY,
     A_STEER,
@@ -79,14 +80,15 @@ from .layout import (
 
 
 @njit(cache=True)
-def rhs14(x, s, p, tire, tc, dx, aux, reuse=False):
+def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, slopes=False):
     """Time derivative of the 14-DOF state.
 
     x: state, shape (27,) (layout ``U ... POS_Y``); s: stage inputs, shape (N_STAGE,);
     p: packed vehicle, shape (N_PARAM,); tire: tire model code; tc: Pacejka coefficients (22,).
     Writes dx (27,) and aux (N_AUX,) in place. ``reuse``: the state and maneuver inputs are
     those of the previous call and only the commands (torques, active forces) changed, so the
-    tire forces stored in aux by that call are reused.
+    tire forces stored in aux by that call are reused. ``slopes``: also store each tire's
+    R dFx/domega in aux (A_DFXW) for the exponential wheel-spin step.
     """
     m = p[P_M]
     g = p[P_G]
@@ -128,9 +130,11 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False):
             # suspension), so they are taken from aux instead of evaluated again
             fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
         else:
-            fx, fy, fxg, fyg, alpha, kappa = corner_forces(
-                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc
+            fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(
+                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, slopes
             )
+            if slopes:
+                aux[A_DFXW + i] = dfxw
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)
         sum_fxg += fxg

@@ -166,4 +166,5 @@ A_MX, A_MY = 30, 31  # roll / pitch moments of the horizontal forces about the c
 A_STEER = 32
 A_FXG = 33  # 4, ground-frame longitudinal force, N
 A_FYG = 37  # 4, ground-frame lateral force, N
-N_AUX = 41
+A_DFXW = 41  # 4, R dFx/domega of each tire (only when asked for), N s
+N_AUX = 45

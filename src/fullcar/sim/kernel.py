@@ -20,13 +20,14 @@ from ..control.kernels import (
     O_YAW_RATE_REF,
     control_step,
 )
-from ..models.corner import spin_stiffness
+from ..models.corner import wheel_torque_slope
 from ..models.full14 import rhs14
 from ..models.horizontal7 import rhs7h
 from ..models.layout import (
     A_ALPHA,
     A_AX,
     A_AY,
+    A_DFXW,
     A_FACT,
     A_FX,
     A_FY,
@@ -60,6 +61,7 @@ from ..models.layout import (
     N_AUX,
     N_STAGE,
     OMEGA,
+    P_JW,
     P_RO,
     P_VLOW,
     P_XI,
@@ -159,11 +161,11 @@ METRIC_NAMES = ("max_abs_roll", "max_abs_pitch", "max_abs_yaw_rate", "max_speed"
 
 
 @njit(cache=True)
-def _rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False):
+def _rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, slopes=False):
     if model == MODEL_14:
-        rhs14(x, s, p, tire, tc, dx, aux, reuse)
+        rhs14(x, s, p, tire, tc, dx, aux, reuse, slopes)
     elif model == MODEL_7H:
-        rhs7h(x, s, p, tire, tc, dx, aux, reuse)
+        rhs7h(x, s, p, tire, tc, dx, aux, reuse, slopes)
     else:
         rhs7v(x, s, p, lin, dx, aux)
 
@@ -366,9 +368,9 @@ def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
     method stays one Runge-Kutta scheme; in sigma the forcing of the stiff mode is the slowly
     varying slip equilibrium rather than the vehicle's deceleration, which keeps the stages
     accurate in quasi-static braking. lambda_i is the wheel's local spin stiffness
-    (:func:`fullcar.models.corner.spin_stiffness`: tire slope and brake fade) at the step start,
-    loads from the last right-hand side (aux). Writes widx (4,) state indices of the wheel
-    speeds, lam (4,) 1/s, tw, tu, tv, tr (4,).
+    -d(omega_i')/d(omega_i) at the step start: the tire's R dFx/domega stored by the first-stage
+    evaluation (aux, ``slopes=True``) minus the brake fade (:func:`wheel_torque_slope`).
+    Writes widx (4,) state indices of the wheel speeds, lam (4,) 1/s, tw, tu, tv, tr (4,).
     Returns the state indices (iu, iv, ir) of u, v, r, or iu = -1 for a plant without wheels.
     """
     if model == MODEL_7V:
@@ -383,9 +385,6 @@ def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
         iv = H_V
         ir = H_YAW_RATE
         o = H_OMEGA
-    u = x[iu]
-    v = x[iv]
-    r = x[ir]
     delta = s[S_STEER]
     cd = math.cos(delta)
     sd = math.sin(delta)
@@ -402,8 +401,10 @@ def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
         tu[i] = c
         tv[i] = sn
         tr[i] = c * yi - sn * xi
-        lam[i] = spin_stiffness(i, tire, u, v, r, xi, yi, c, sn, aux[A_FZ + i], radius,
-                                x[o + i], s[S_MU + i], s[S_TORQUE + i], p, tc)
+        # lambda = -d(omega')/d(omega) of eq. (21): tire slope (from the first-stage
+        # evaluation, aux) minus the brake fade
+        dtau = wheel_torque_slope(s[S_TORQUE + i], x[o + i], aux[A_FZ + i], radius, p)
+        lam[i] = (aux[A_DFXW + i] - dtau) / p[P_JW]
     return iu, iv, ir
 
 
@@ -482,12 +483,12 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
     for k in range(nout):
         t = k * dt
         hint = _stage_inputs(t, tt, tab, hint, cout, s)
-        _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+        _rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
         if ctrl != 0:
             _fill_row(model, t, x, k1, aux, p, cout, row)
             control_step(ctrl, k, t, dt, row, s, p, cp, cs, cout)
             hint = _stage_inputs(t, tt, tab, hint, cout, s)
-            _rhs(model, x, s, p, tire, tc, lin, k1, aux, True)
+            _rhs(model, x, s, p, tire, tc, lin, k1, aux, True, True)
         _fill_row(model, t, x, k1, aux, p, cout, row)
         if dec > 0 and k % dec == 0:
             kr = k // dec
@@ -535,7 +536,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             ts = t + jsub * h
             if jsub > 0:
                 hint = _stage_inputs(ts, tt, tab, hint, cout, s)
-                _rhs(model, x, s, p, tire, tc, lin, k1, aux)
+                _rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
             # exponential RK4 (Krogstad 2005) on the wheels' slip coordinates sigma with the
             # linear part -lambda_i; classic RK4 on every other state (the same method with a
             # zero linear part); the wheel speeds follow from sigma and the stage's u, v, r

@@ -119,9 +119,11 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     dt : float
         Sample period, s: signals are logged and controllers sampled every ``dt`` (0, 0.05].
     substeps : int, optional
-        RK4 steps per sample. Default: scheduled on the current speed from the wheel-spin
-        stability bound (:func:`max_stable_step`). A given count must respect that bound at the
-        initial speed, otherwise a ValueError says the allowed range.
+        RK4 steps per sample (the wheel spins take exponential RK4 steps in slip coordinates,
+        docs/models.md). Default: scheduled per sample from the stability bound of the remaining
+        modes (:func:`max_stable_step`); one step per 5 ms sample for the presets. A given count
+        must respect that bound at the initial speed, otherwise a ValueError says the allowed
+        range.
     duration : float, optional
         Override the maneuver's duration, s.
     method : "rk4" (compiled, default) or a :func:`scipy.integrate.solve_ivp` method name

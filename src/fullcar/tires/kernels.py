@@ -35,20 +35,25 @@ TIRE_COMBINED = 2
 
 
 @njit(cache=True, inline="always")
-def _magic(b, c, d, e, x):
-    """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36); x in formula units."""
+def _magic_and_slope(b, c, d, e, x, want):
+    """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36) at x (formula units) and,
+    if ``want``, its derivative D cos(C theta) C psi' / (1 + psi^2) (psi = B(1-E)x + E atan(Bx),
+    theta = atan(psi)); 0 otherwise."""
     bx = b * x
-    return d * math.sin(c * math.atan(bx * (1.0 - e) + e * math.atan(bx)))
+    psi = bx * (1.0 - e) + e * math.atan(bx)
+    ct = c * math.atan(psi)
+    y = d * math.sin(ct)
+    dy = 0.0
+    if want:
+        dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
+        dy = d * math.cos(ct) * c * dpsi / (1.0 + psi * psi)
+    return y, dy
 
 
 @njit(cache=True, inline="always")
-def _magic_slope(b, c, d, e, x):
-    """d/dx of the magic formula at x (formula units): D cos(C theta) C psi' / (1 + psi^2)
-    with psi = B(1-E)x + E atan(Bx), theta = atan(psi)."""
-    bx = b * x
-    psi = bx * (1.0 - e) + e * math.atan(bx)
-    dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
-    return d * math.cos(c * math.atan(psi)) * c * dpsi / (1.0 + psi * psi)
+def _magic(b, c, d, e, x):
+    """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36); x in formula units."""
+    return _magic_and_slope(b, c, d, e, x, False)[0]
 
 
 @njit(cache=True)
@@ -77,20 +82,28 @@ def pacejka_y_bcd(fz_n, camber_deg, tc):
 
 
 @njit(cache=True)
-def pacejka_fx(fz, kappa, mu, tc):
-    """Pure longitudinal force, N (eqs. 35-40, H = V = 0).
+def pacejka_fx_slope(fz, kappa, mu, tc, want):
+    """Pure longitudinal force, N (eqs. 35-40, H = V = 0), and, if ``want``, its slope
+    dFx/dkappa, N per unit slip (else 0).
 
     fz: vertical load, N (<= 0 gives 0); kappa: slip ratio (fraction); mu: friction scale
     (peak D is scaled by mu, the slip stiffness B*C*D is kept).
     """
     if fz <= 0.0:
-        return 0.0
+        return 0.0, 0.0
     c, d, bcd, e = pacejka_x_bcd(fz, tc)
     d *= mu
     if d <= 0.0 or bcd <= 0.0:
-        return 0.0
+        return 0.0, 0.0
     b = bcd / (c * d)
-    return _magic(b, c, d, e, kappa * PERCENT)
+    f, df = _magic_and_slope(b, c, d, e, kappa * PERCENT, want)
+    return f, df * PERCENT
+
+
+@njit(cache=True)
+def pacejka_fx(fz, kappa, mu, tc):
+    """Pure longitudinal force, N (:func:`pacejka_fx_slope` without the slope)."""
+    return pacejka_fx_slope(fz, kappa, mu, tc, False)[0]
 
 
 @njit(cache=True)
@@ -111,17 +124,19 @@ def pacejka_fy(fz, alpha, mu, camber, tc):
 
 
 @njit(cache=True)
-def pacejka_combined(fz, phix, phiy, mu, camber, tc):
-    """Combined-slip forces (Fx, Fy), N, by the theoretical-slip method of eqs. (43)-(46).
+def pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want):
+    """Combined-slip forces (Fx, Fy), N, by the theoretical-slip method of eqs. (43)-(46), and,
+    if ``want``, dFx/dphix (N per unit slip; else 0).
 
     phix = V_sx / u_eff (the slip ratio with the wheel-centre speed as denominator), phiy =
     V_sy / u_eff = tan(alpha). The resultant slip phi = hypot(phix, phiy) is fed to the pure
     longitudinal formula as a slip ratio and to the lateral one as the slip angle atan(phi); each
     force takes its share phi_j / phi (eq. 46). At phi = 0 the ratio F(phi)/phi is replaced by its
-    limit, the slip stiffness, so no epsilon enters. The camber shift Sv is added to Fy.
+    limit, the slip stiffness, so no epsilon enters. The camber shift Sv is added to Fy. With
+    Fx = phix g(phi), g = F_x0(phi)/phi: dFx/dphix = g (1 - c^2) + c^2 F_x0'(phi), c = phix/phi.
     """
     if fz <= 0.0:
-        return 0.0, 0.0
+        return 0.0, 0.0, 0.0
     g = camber * DEG
     phi = math.sqrt(phix * phix + phiy * phiy)
     cx, dx, bcdx, ex = pacejka_x_bcd(fz, tc)
@@ -130,18 +145,31 @@ def pacejka_combined(fz, phix, phiy, mu, camber, tc):
     dy *= mu
     gx = 0.0
     gy = 0.0
+    dfx = 0.0
     if phi < 1e-12:
         # limits of F(phi)/phi at phi -> 0: slope B*C*D per unit slip / per unit tan(alpha)
         if dx > 0.0 and bcdx > 0.0:
             gx = bcdx * PERCENT
+            dfx = gx
         if dy > 0.0 and bcdy > 0.0:
             gy = bcdy * DEG
     else:
         if dx > 0.0 and bcdx > 0.0:
-            gx = _magic(bcdx / (cx * dx), cx, dx, ex, phi * PERCENT) / phi
+            f0, df0 = _magic_and_slope(bcdx / (cx * dx), cx, dx, ex, phi * PERCENT, want)
+            gx = f0 / phi
+            if want:
+                c2 = phix * phix / (phi * phi)
+                dfx = gx * (1.0 - c2) + c2 * PERCENT * df0
         if dy > 0.0 and bcdy > 0.0:
             gy = _magic(bcdy / (cy * dy), cy, dy, ey, math.atan(phi) * DEG + sh) / phi
-    return phix * gx, phiy * gy + sv
+    return phix * gx, phiy * gy + sv, dfx
+
+
+@njit(cache=True)
+def pacejka_combined(fz, phix, phiy, mu, camber, tc):
+    """Combined-slip forces (Fx, Fy), N (:func:`pacejka_combined_slope` without the slope)."""
+    fx, fy, _ = pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, False)
+    return fx, fy
 
 
 @njit(cache=True)
@@ -158,41 +186,30 @@ def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
 
 
 @njit(cache=True)
-def longitudinal_slope(code, fz, fz_static, kappa, phix, phiy, mu, c_t, tc):
-    """dFx/d(slip) at the given slips, N per unit slip: with respect to kappa for the linear and
-    pure-slip models, to phix (the combined model's longitudinal slip, eq. 45) for the combined
-    one. Derivative of :func:`tire_forces`'s Fx (eqs. 26, 35-40, 43-46); zero camber. Used for
-    the exponential integration of the wheel spins (the local stiffness of a wheel against its
-    tire). fz <= 0 gives 0."""
-    if fz <= 0.0:
-        return 0.0
-    if code == TIRE_LINEAR:
-        return mu * fz / fz_static * c_t
-    cx, dx, bcdx, ex = pacejka_x_bcd(fz, tc)
-    dx *= mu
-    if dx <= 0.0 or bcdx <= 0.0:
-        return 0.0
-    bx = bcdx / (cx * dx)
-    if code == TIRE_PACEJKA:
-        return PERCENT * _magic_slope(bx, cx, dx, ex, kappa * PERCENT)
-    phi = math.sqrt(phix * phix + phiy * phiy)
-    if phi < 1e-12:
-        return bcdx * PERCENT
-    gx = _magic(bx, cx, dx, ex, phi * PERCENT) / phi
-    c2 = phix * phix / (phi * phi)
-    return gx * (1.0 - c2) + c2 * PERCENT * _magic_slope(bx, cx, dx, ex, phi * PERCENT)
-
-
-@njit(cache=True)
-def tire_forces(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber, c_t, c_a, tc):
-    """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame.
+def tire_forces_slope(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber, c_t, c_a, tc,
+                      want):
+    """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame and, if
+    ``want``, dFx/d(slip) in N per unit slip (else 0): with respect to kappa for the linear and
+    pure-slip models, to phix for the combined one (the wheel's stiffness against its tire, used
+    by the exponential wheel-spin integration).
 
     ``kappa`` (eq. 28) and ``alpha`` (eq. 29) feed the linear and pure-slip models, ``phix`` and
     ``phiy`` (eq. 45) the combined model.
     """
     if code == TIRE_LINEAR:
         fx, fy = linear_forces(fz, fz_static, kappa, alpha, c_t, c_a)
-        return mu * fx, mu * fy
+        dfx = mu * fz / fz_static * c_t if (want and fz > 0.0) else 0.0
+        return mu * fx, mu * fy, dfx
     if code == TIRE_PACEJKA:
-        return pacejka_fx(fz, kappa, mu, tc), pacejka_fy(fz, alpha, mu, camber, tc)
-    return pacejka_combined(fz, phix, phiy, mu, camber, tc)
+        fx, dfx = pacejka_fx_slope(fz, kappa, mu, tc, want)
+        return fx, pacejka_fy(fz, alpha, mu, camber, tc), dfx
+    return pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want)
+
+
+@njit(cache=True)
+def tire_forces(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber, c_t, c_a, tc):
+    """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame
+    (:func:`tire_forces_slope` without the slope)."""
+    fx, fy, _ = tire_forces_slope(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber,
+                                  c_t, c_a, tc, False)
+    return fx, fy
