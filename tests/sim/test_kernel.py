@@ -124,7 +124,8 @@ def test_automatic_schedule_is_one_step(neutral, speed_kph):
 @pytest.mark.parametrize("model", ["14dof", "7dof-h"])
 def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
     """After a controller changes the commands, the loop re-evaluates the right-hand side with
-    the stored tire forces (reuse=True); that must equal a full evaluation bit for bit."""
+    the stored tire forces (reuse=True); that must equal a fresh evaluation bit for bit, and so
+    must an inner-stage evaluation that skips the logged-only outputs."""
     code = KN.MODEL_14 if model == "14dof" else KN.MODEL_7H
     p = L.pack_vehicle(neutral, 2.0)
     tc = Pacejka89().coefficients
@@ -138,14 +139,18 @@ def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
     lin = np.zeros((1, 1))
     dx0 = np.empty(x.size)
     aux = np.zeros(L.N_AUX)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx0, aux)
+    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx0, aux, False, True)
     s[L.S_TORQUE : L.S_TORQUE + 4] = [0.0, 0.0, -400.0, 250.0]
     s[L.S_FACT : L.S_FACT + 4] = [800.0, -800.0, 300.0, -300.0]
     dx_reuse = np.empty(x.size)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_reuse, aux, True)
+    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_reuse, aux, True, True)
     dx_fresh = np.empty(x.size)
     aux2 = np.zeros(L.N_AUX)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_fresh, aux2)
+    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_fresh, aux2, False, True)
     assert np.array_equal(dx_reuse, dx_fresh)
     assert np.array_equal(aux, aux2)
     assert not np.array_equal(dx0, dx_fresh)
+    # an inner-stage evaluation (full=False) skips outputs only, never dynamics
+    dx_stage = np.empty(x.size)
+    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_stage, np.zeros(L.N_AUX))
+    assert np.array_equal(dx_stage, dx_fresh)

@@ -30,7 +30,7 @@ from .layout import (
 
 
 @njit(cache=True, inline="always")
-def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow):
+def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow, need_alpha=True):
     """Slip kinematics of a corner (eqs. 28, 29, 45).
 
     Corner velocity in the yaw frame (u - r y_i, v + r x_i) is rotated into the wheel frame by
@@ -38,15 +38,16 @@ def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow):
     slip angle (eq. 29, ISO sign: alpha = delta - atan(v_i/u_i) for forward motion) use
     max(|u_w|, v_low) as denominator, which regularises the slips at standstill
     (docs/models.md). Returns (u_w, den, wr, kappa, alpha, phix, phiy): wheel-frame forward
-    speed and slip denominator (m/s), rolling speed r omega (m/s), slip ratio, slip angle (rad)
-    and the combined-slip inputs of eq. (45).
+    speed and slip denominator (m/s), rolling speed r omega (m/s), slip ratio, slip angle (rad;
+    NaN unless ``need_alpha``: the combined model works with tan(alpha) = phiy) and the
+    combined-slip inputs of eq. (45).
     """
     ui = u - r * yi
     vi = v + r * xi
     uw = ui * cd + vi * sd
     vw = -ui * sd + vi * cd
     den = max(abs(uw), vlow)
-    alpha = -math.atan(vw / den)
+    alpha = -math.atan(vw / den) if need_alpha else math.nan
     wr = radius * omega
     slip_v = wr - uw
     kappa = slip_v / max(max(abs(wr), abs(uw)), vlow)
@@ -61,11 +62,12 @@ def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, 
     Returns (fx, fy, fxg, fyg, alpha, kappa, dfxw): wheel-frame forces, ground (yaw-frame) forces
     (eq. 4), all in N, slip angle in rad, slip ratio and, if ``want``, R dFx/domega (N s: the
     tire's resistance to a change of wheel speed, the slip slope of the tire model times the
-    slip's derivative; 0 otherwise).
+    slip's derivative; 0 otherwise). Without ``want`` the combined model skips the slip angle
+    (NaN), which it does not use.
     """
     vlow = p[P_VLOW]
     uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
-                                                         vlow)
+                                                         vlow, want or tire != TIRE_COMBINED)
     mu = p[P_FRICTION] * mu_road
     fx, fy, dfx = tire_forces_slope(
         tire, fz, p[P_FZS + i], kappa, alpha, phix, phiy, mu, 0.0, p[P_CT + i], p[P_CA + i], tc,

@@ -80,15 +80,17 @@ from .layout import (
 
 
 @njit(cache=True)
-def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, slopes=False):
+def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     """Time derivative of the 14-DOF state.
 
     x: state, shape (27,) (layout ``U ... POS_Y``); s: stage inputs, shape (N_STAGE,);
     p: packed vehicle, shape (N_PARAM,); tire: tire model code; tc: Pacejka coefficients (22,).
     Writes dx (27,) and aux (N_AUX,) in place. ``reuse``: the state and maneuver inputs are
     those of the previous call and only the commands (torques, active forces) changed, so the
-    tire forces stored in aux by that call are reused. ``slopes``: also store each tire's
-    R dFx/domega in aux (A_DFXW) for the exponential wheel-spin step.
+    tire forces stored in aux by that call are reused. ``full``: a sample or first-stage
+    evaluation, which also computes what only the logged signals and the exponential wheel-spin
+    step use (the slip angle with the combined tire, each tire's R dFx/domega in A_DFXW); the
+    inner stages skip it.
     """
     m = p[P_M]
     g = p[P_G]
@@ -131,9 +133,9 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, slopes=False):
             fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
         else:
             fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(
-                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, slopes
+                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, full
             )
-            if slopes:
+            if full:
                 aux[A_DFXW + i] = dfxw
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)

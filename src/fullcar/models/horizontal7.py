@@ -50,11 +50,11 @@ from .layout import (
 
 
 @njit(cache=True)
-def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, slopes=False):
+def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     """Time derivative of the 7-DOF horizontal state, shape (10,) (layout ``H_*``).
 
     Eqs. (1)-(5) with eq. (4) for ground forces; inputs as for :func:`rhs14` (steer, torques,
-    friction). Writes dx and aux in place; ``reuse`` and ``slopes`` as for :func:`rhs14`.
+    friction). Writes dx and aux in place; ``reuse`` and ``full`` as for :func:`rhs14`.
     """
     u = x[H_U]
     v = x[H_V]
@@ -80,9 +80,9 @@ def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, slopes=False):
             fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
         else:
             fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(
-                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, slopes
+                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, full
             )
-            if slopes:
+            if full:
                 aux[A_DFXW + i] = dfxw
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[H_OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (5)

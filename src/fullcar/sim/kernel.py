@@ -161,11 +161,11 @@ METRIC_NAMES = ("max_abs_roll", "max_abs_pitch", "max_abs_yaw_rate", "max_speed"
 
 
 @njit(cache=True)
-def _rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, slopes=False):
+def _rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, full=False):
     if model == MODEL_14:
-        rhs14(x, s, p, tire, tc, dx, aux, reuse, slopes)
+        rhs14(x, s, p, tire, tc, dx, aux, reuse, full)
     elif model == MODEL_7H:
-        rhs7h(x, s, p, tire, tc, dx, aux, reuse, slopes)
+        rhs7h(x, s, p, tire, tc, dx, aux, reuse, full)
     else:
         rhs7v(x, s, p, lin, dx, aux)
 
@@ -369,7 +369,7 @@ def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
     varying slip equilibrium rather than the vehicle's deceleration, which keeps the stages
     accurate in quasi-static braking. lambda_i is the wheel's local spin stiffness
     -d(omega_i')/d(omega_i) at the step start: the tire's R dFx/domega stored by the first-stage
-    evaluation (aux, ``slopes=True``) minus the brake fade (:func:`wheel_torque_slope`).
+    evaluation (aux, ``full=True``) minus the brake fade (:func:`wheel_torque_slope`).
     Writes widx (4,) state indices of the wheel speeds, lam (4,) 1/s, tw, tu, tv, tr (4,).
     Returns the state indices (iu, iv, ir) of u, v, r, or iu = -1 for a plant without wheels.
     """
@@ -612,5 +612,5 @@ def rhs_eval(model, tire, x, s, p, tc, lin):
     """Derivative and auxiliary outputs at one state, for equilibrium solving and solve_ivp."""
     dx = np.empty(x.size)
     aux = np.zeros(N_AUX)
-    _rhs(model, x, s, p, tire, tc, lin, dx, aux)
+    _rhs(model, x, s, p, tire, tc, lin, dx, aux, False, True)
     return dx, aux
