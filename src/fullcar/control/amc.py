@@ -320,6 +320,26 @@ class AMC:
         K.amc_feedforward_batch(*self._ff_args(dt), z, u_ff)
         return [np.column_stack([u_ff[i], z[i, :, 6], z[i, :, 7]]) for i in range(z.shape[0])]
 
+    def preview_tables(self, out, n_valid, rows, *, dt: float, dec: int, road_velocity):
+        """Deterministic preview tables (len(rows), n, 8) = [road velocities, M_x, M_y, theta_d,
+        phi_d] per sample for the runs ``rows`` of a previous pass's signals ``out`` (nb, nrec,
+        N_SIG, logged every ``dec`` samples; ``n_valid`` (nb,) samples simulated), in one
+        parallel compiled call (:func:`fullcar.control.kernels.amc_preview_tables`).
+        ``road_velocity`` (n, 4), m/s."""
+        from ..sim import signals as S
+
+        v = self.vehicle
+        rows = np.ascontiguousarray(rows, dtype=np.int64)
+        road = np.ascontiguousarray(road_velocity, dtype=float)
+        Z = np.empty((rows.size, road.shape[0], K.N_Z))
+        K.amc_preview_tables(out, np.ascontiguousarray(n_valid, dtype=float), rows,
+                             S.INDEX["roll_moment"], S.INDEX["pitch_moment"], int(dec), float(dt),
+                             road, self.filter_alpha(dt),
+                             v.sprung_mass * GRAVITY * max(v.cg_to_roll_axis, 1e-6),
+                             v.sprung_mass * GRAVITY * max(v.cg_to_pitch_axis, 1e-6),
+                             self.roll_limit, self.pitch_limit, Z)
+        return Z
+
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""
         tau = 1.0 / (2 * math.pi * self.moment_filter_hz)

@@ -459,3 +459,47 @@ def amc_feedforward(K4, A, G, ANp, S, Ft, npv, z, out):
             for j in range(N_Z):
                 acc += Ft[i, j] * z[kk, j]
             out[k, i] = acc
+
+
+@njit(cache=True, parallel=True)
+def amc_preview_tables(OUT, NVALID, rows, col_mx, col_my, dec, dt, roadv, alpha, mghr, mghp,
+                       lim_r, lim_p, Z):
+    """Deterministic preview tables from the logged signals of a previous pass, for the runs
+    ``rows`` of OUT (nb, nrec, N_SIG) logged every ``dec`` samples, into Z (len(rows), n, 8):
+    z = [road velocities (roadv, (n, 4)), M_x, M_y, theta_d, phi_d] per sample (eq. 71). The
+    moments are interpolated linearly onto the samples (held after the run's last valid sample
+    NVALID[b]), smoothed forward and backward by the AMC's first-order low-pass (factor alpha: no
+    lag) and mapped to the desired attitude by eq. (80) (docs/amc.md)."""
+    n = Z.shape[1]
+    cp = np.zeros(CA_PITCH_LIM + 1)
+    cp[CA_MGHR] = mghr
+    cp[CA_MGHP] = mghp
+    cp[CA_ROLL_LIM] = lim_r
+    cp[CA_PITCH_LIM] = lim_p
+    for q in prange(rows.size):
+        b = rows[q]
+        nrec = (int(NVALID[b]) - 1) // dec + 1
+        if nrec < 1:
+            nrec = 1
+        z = Z[q]
+        for k in range(n):
+            for i in range(4):
+                z[k, i] = roadv[k, i]
+            pos = k / dec
+            j = int(pos)
+            if j >= nrec - 1:
+                mx = OUT[b, nrec - 1, col_mx]
+                my = OUT[b, nrec - 1, col_my]
+            else:
+                f = pos - j
+                mx = OUT[b, j, col_mx] + f * (OUT[b, j + 1, col_mx] - OUT[b, j, col_mx])
+                my = OUT[b, j, col_my] + f * (OUT[b, j + 1, col_my] - OUT[b, j, col_my])
+            z[k, 4] = mx
+            z[k, 5] = my
+        for c in (4, 5):
+            for k in range(1, n):
+                z[k, c] = z[k - 1, c] + alpha * (z[k, c] - z[k - 1, c])
+            for k in range(n - 2, -1, -1):
+                z[k, c] = z[k + 1, c] + alpha * (z[k, c] - z[k + 1, c])
+        for k in range(n):
+            z[k, 6], z[k, 7] = amc_desired(z[k, 4], z[k, 5], cp)

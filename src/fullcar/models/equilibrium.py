@@ -51,7 +51,25 @@ def free_rolling_omega(p: np.ndarray, u: float, v: float, r: float, radius: np.n
     return uw / radius
 
 
+_EQUILIBRIA: dict = {}
+_EQUILIBRIUM_CACHE_SIZE = 64
+
+
 def static_equilibrium(p: np.ndarray, tire: int, tc: np.ndarray, *, tol: float = 1e-10):
+    """:func:`solve_static_equilibrium`, remembered per (packed vehicle, tire, coefficients,
+    tol): a batch over initial states of one vehicle solves once. Returns copies."""
+    key = (np.asarray(p, dtype=float).tobytes(), int(tire),
+           np.asarray(tc, dtype=float).tobytes(), float(tol))
+    hit = _EQUILIBRIA.get(key)
+    if hit is None:
+        hit = solve_static_equilibrium(p, tire, tc, tol=tol)
+        if len(_EQUILIBRIA) >= _EQUILIBRIUM_CACHE_SIZE:
+            _EQUILIBRIA.pop(next(iter(_EQUILIBRIA)))
+        _EQUILIBRIA[key] = hit
+    return hit[0].copy(), hit[1].copy()
+
+
+def solve_static_equilibrium(p: np.ndarray, tire: int, tc: np.ndarray, *, tol: float = 1e-10):
     """Suspension and tire compressions (m, shape (4,) each) at which the 14-DOF model at rest is
     in equilibrium, found with a Newton-type root solver on the compiled right-hand side.
 

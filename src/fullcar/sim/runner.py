@@ -46,7 +46,6 @@ _NX = {"14dof": N_STATE_14, "7dof-h": N_STATE_7H, "7dof-v": N_STATE_7V}
 _STATE_NAMES = {"14dof": STATE_NAMES_14, "7dof-h": STATE_NAMES_7H, "7dof-v": STATE_NAMES_7V}
 
 MAX_DT = 0.05
-_RELAX = 0.5
 _CHUNK = 512  # runs per chunk for metrics-only batches with controllers
 STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
 
@@ -305,54 +304,54 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     return res if batch else res[0]
 
 
-def _preview_table(amc, vehicle, out_b, n_valid, maneuver, dt, nout, dec):
-    """Deterministic preview table (nout, 8) = [road velocities, M_x, M_y, theta_d, phi_d] from
-    the signals of the previous pass (logged every ``dec`` samples, interpolated); rows after an
-    early stop hold the last valid sample."""
+def _road_velocity(maneuver, dt, nout):
+    """Road vertical velocities at the samples, (nout, 4), m/s (difference quotient of the
+    interpolated road heights; 0 in the last row)."""
     t = np.arange(nout) * dt
-    tab = np.zeros((nout, 8))
     road = np.column_stack([np.interp(t, maneuver.time, maneuver.table[:, IN_ROAD + i])
                             for i in range(4)])
-    tab[:-1, :4] = np.diff(road, axis=0) / dt
-    n = max((int(n_valid) - 1) // dec + 1, 1)
-    t_rec = np.arange(n) * dec * dt
-    mx = np.interp(t, t_rec, out_b[:n, S.INDEX["roll_moment"]])
-    my = np.interp(t, t_rec, out_b[:n, S.INDEX["pitch_moment"]])
-    mx = amc.smooth(mx, dt)
-    my = amc.smooth(my, dt)
-    tab[:, 4] = mx
-    tab[:, 5] = my
-    th, ph = _attitude(amc, vehicle, mx, my)
-    tab[:, 6] = th
-    tab[:, 7] = ph
-    return tab
+    out = np.zeros((nout, 4))
+    out[:-1] = np.diff(road, axis=0) / dt
+    return out
 
 
 def _deterministic_preview(amcs, run, out, ev, maneuver, dt, nout, control, vehicles, model,
                            statics, dec):
-    """Iterate passes of the maneuver so that the AMC previews the disturbances it will meet
-    (section 3.2.2): pass 1 holds the current value, later passes use the moments of the pass
-    before, until they change by less than ``tolerance`` x their peak. Returns the pass count."""
+    """Passes of the maneuver that give the AMC the disturbances it will meet (section 3.2.2):
+    a preliminary pass with the preview held, then a pass that previews its moments; with
+    ``iterations`` > 1 further passes preview the (under-relaxed) moments of the pass before
+    until they change by less than ``tolerance`` x their peak. Returns the pass count."""
     if not any(a is not None and a.preview == "deterministic" for a in amcs):
         return 0
     amc0 = next(a for a in amcs if a is not None)
     nb = len(amcs)
+    road = _road_velocity(maneuver, dt, nout)
     prev_tables: list = [None] * nb
     done = [a is None for a in amcs]
     passes = np.ones(nb, dtype=int)
     current: list = [None] * nb  # the table each run was last simulated with
     for _ in range(amc0.iterations):
-        # each run iterates on its own, so a batch gives the same result as single runs
+        # each run iterates on its own, so a batch gives the same result as single runs; the
+        # tables of all pending runs of one AMC come from one compiled call
+        new: list = [None] * nb
+        groups: dict = {}
+        for b in range(nb):
+            if not done[b]:
+                groups.setdefault(id(amcs[b]), (amcs[b], []))[1].append(b)
+        for amc_g, idx in groups.values():
+            Z = amc_g.preview_tables(out, ev[:, KN.E_NVALID], idx, dt=dt, dec=dec,
+                                     road_velocity=road)
+            for q, b in enumerate(idx):
+                new[b] = Z[q]
         for b in range(nb):
             if done[b]:
                 continue
-            t_new = _preview_table(amcs[b], vehicles[b], out[b], ev[b, KN.E_NVALID], maneuver,
-                                   dt, nout, dec)
+            t_new = new[b]
             t_old = prev_tables[b]
             if t_old is not None:
                 peak = max(np.abs(t_new[:, 4:6]).max(), 1.0)
                 change = float(np.sqrt(np.mean((t_new[:, 4:6] - t_old[:, 4:6]) ** 2)) / peak)
-                mixed = _RELAX * t_new + (1 - _RELAX) * t_old  # under-relaxed fixed-point iteration
+                mixed = 0.5 * (t_new + t_old)  # under-relaxed fixed-point iteration
                 mixed[:, 6], mixed[:, 7] = _attitude(amcs[b], vehicles[b], mixed[:, 4],
                                                      mixed[:, 5])
                 t_new = mixed
