@@ -175,3 +175,50 @@ def test_feedforward_recursion_equals_the_preview_sum(neutral, preview_time):
     scale = np.abs(want).max()
     assert np.abs(got[:, :4] - want).max() < 1e-10 * scale
     np.testing.assert_array_equal(got[:, 4:], z[:, 6:])
+
+
+def test_preview_tables_from_logged_moments(neutral):
+    """The compiled deterministic tables equal an independent NumPy construction: moments
+    interpolated from a pass logged every 4th sample (held after the last valid one), smoothed
+    forward and backward by the 2 Hz low-pass, desired attitude by eq. (80), road velocities."""
+    from fullcar.sim import signals as S
+
+    amc = AMC(neutral)
+    dt, dec, n = 0.005, 4, 401
+    rng = np.random.default_rng(7)
+    nrec = (n - 1) // dec + 1
+    out = rng.normal(size=(2, nrec, S.N_SIG)) * 2000.0
+    n_valid = np.array([n, 203.0])  # the second run stopped early at sample 202
+    road = rng.normal(size=(n, 4)) * 0.01
+    Z = amc.preview_tables(out, n_valid, [0, 1], dt=dt, dec=dec, road_velocity=road)
+    alpha = amc.filter_alpha(dt)
+    for q in range(2):
+        m = (int(n_valid[q]) - 1) // dec + 1
+        t_rec = np.arange(m) * dec * dt
+        t = np.arange(n) * dt
+        want = []
+        for name in ("roll_moment", "pitch_moment"):
+            y = np.interp(t, t_rec, out[q, :m, S.INDEX[name]])
+            for k in range(1, n):
+                y[k] = y[k - 1] + alpha * (y[k] - y[k - 1])
+            for k in range(n - 2, -1, -1):
+                y[k] = y[k + 1] + alpha * (y[k] - y[k + 1])
+            want.append(y)
+        np.testing.assert_allclose(Z[q, :, 4], want[0], rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(Z[q, :, 5], want[1], rtol=1e-12, atol=1e-9)
+        th, ph = desired_attitude(neutral, Z[q, :, 4], Z[q, :, 5])
+        np.testing.assert_allclose(Z[q, :, 6], th, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(Z[q, :, 7], ph, rtol=1e-12, atol=1e-15)
+        np.testing.assert_array_equal(Z[q, :, :4], road)
+
+
+def test_designs_are_shared_and_read_only(neutral):
+    """A design is computed once per (vehicle, weights, dt) and shared: its arrays cannot be
+    changed by one user behind another's back."""
+    a = AMC(neutral).design(0.005)
+    b = AMC(neutral).design(0.005)
+    assert a is b
+    with pytest.raises(ValueError):
+        a["K1"][0, 0] = 1.0
+    c = AMC(neutral, weights={"force": 2e-5}).design(0.005)
+    assert c is not a and not np.array_equal(c["K1"], a["K1"])
