@@ -222,3 +222,30 @@ def test_designs_are_shared_and_read_only(neutral):
         a["K1"][0, 0] = 1.0
     c = AMC(neutral, weights={"force": 2e-5}).design(0.005)
     assert c is not a and not np.array_equal(c["K1"], a["K1"])
+
+
+@pytest.mark.parametrize("preview_time", [0.0, 0.1, 0.3])
+def test_rate_preview_clips_the_extrapolated_attitude(neutral, preview_time):
+    """Rate mode: the desired attitude extrapolated over the window, z + a_s rate, is clipped to
+    the roll and pitch limits (eq. 80) before the preview gains act on it; the O(1) cumulative
+    form equals the brute-force sum."""
+    from fullcar.control import kernels as K
+
+    amc = AMC(neutral, preview="rate", preview_time=preview_time)
+    cp_block = amc.params(dt=0.005, model="7dof-v")
+    cp = np.concatenate([np.zeros(K.CA_BASE), cp_block])
+    d = amc.design(0.005)
+    F, npv = d["F"], d["np"]
+    ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
+    lims = (amc.pitch_limit, amc.roll_limit)
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        c = int(rng.integers(2))
+        lim = lims[c]
+        z = rng.uniform(-lim, lim)
+        rate = rng.choice([0.0, rng.normal() * 0.01, rng.normal() * 0.1])
+        vals = np.clip(z + ahead * rate, -lim, lim)
+        for i in range(4):
+            want = float(F[:, i, 6 + c] @ vals)
+            got = K.amc_rate_attitude_ff(cp, i, c, z, rate)
+            assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * np.abs(F).max())

@@ -272,7 +272,8 @@ class AMC:
             ff = self.feedforward_table(table, dt)
         else:
             ff = np.zeros((0, K.N_TAB))
-        n = K.CA_TAB - K.CA_BASE + ff.size
+        clip = self._rate_clip_gains(d)
+        n = K.CA_TAB - K.CA_BASE + ff.size + clip.size
         out = np.zeros(n)
         o = -K.CA_BASE
         mode_code = PREVIEW_MODES[self.preview] if mode is None else mode
@@ -297,8 +298,27 @@ class AMC:
         ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
         out[o + K.CA_FSUM : o + K.CA_FSUM + 32] = F.sum(axis=0).ravel()
         out[o + K.CA_FRATE : o + K.CA_FRATE + 32] = np.einsum("s,sij->ij", ahead, F).ravel()
-        out[o + K.CA_TAB :] = ff.ravel()
+        out[o + K.CA_TAB : o + K.CA_TAB + ff.size] = ff.ravel()
+        out[o + K.CA_TAB + ff.size :] = clip
         return out
+
+    @staticmethod
+    def _rate_clip_gains(d) -> np.ndarray:
+        """Cumulative preview gains of the attitude channels (theta_d, phi_d) for the clipped
+        rate-mode extrapolation: per channel C0[i, m] = sum_{s<m} F_s[i, c] and C1[i, m] =
+        sum_{s<m} a_s F_s[i, c], m = 0 .. np + 1, a_s = samples ahead (layout after ``CA_TAB``)."""
+        F = d["F"]
+        npv = d["np"]
+        ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
+        blocks = []
+        for c in (6, 7):
+            f = F[:, :, c].T  # (4, np + 1)
+            c0 = np.zeros((4, npv + 2))
+            c1 = np.zeros((4, npv + 2))
+            c0[:, 1:] = np.cumsum(f, axis=1)
+            c1[:, 1:] = np.cumsum(f * ahead, axis=1)
+            blocks += [c0.ravel(), c1.ravel()]
+        return np.concatenate(blocks)
 
     def _ff_args(self, dt: float) -> tuple:
         d = self.design(dt)

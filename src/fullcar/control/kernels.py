@@ -273,6 +273,9 @@ CA_KW = CA_K + 68  # (4, 6) disturbance feedback K3
 CA_FSUM = CA_KW + 24  # (4, 8) sum of the preview gains (hold: z held over the window)
 CA_FRATE = CA_FSUM + 32  # (4, 8) sum of (samples ahead) x gain (rate: z + ahead * rate)
 CA_TAB = CA_FRATE + 32  # deterministic table, (ntab, 6): feed-forward u_ff (4), theta_d, phi_d
+# after the table (offset CA_TAB + 6 ntab): for the rate mode, the cumulative preview gains of the
+# attitude channels theta_d, phi_d: per channel C0 (4, np + 2) and C1 (4, np + 2), the sums of
+# F_s and of (samples ahead) x F_s over the first m window entries, m = 0 .. np + 1
 N_Z = 8  # preview vector z = [road velocities (4), M_x, M_y, theta_d, phi_d]
 N_TAB = 6
 
@@ -297,12 +300,45 @@ def amc_desired(mx, my, cp):
     return min(max(th, -lim_p), lim_p), min(max(phi, -lim_r), lim_r)
 
 
+@njit(cache=True, inline="always")
+def _clip_count(z, rate, lim, npv):
+    """Rate-mode preview of a desired angle z + a_s rate over the window entries s = 0 .. np
+    (samples ahead a_s = s + 1, the tail entry a_np = np), clipped to +-lim: returns how many
+    leading entries stay inside (m) and the limit value the others take (rad)."""
+    if rate == 0.0:
+        return npv + 1, 0.0
+    edge = lim if rate > 0.0 else -lim
+    a_max = (edge - z) / rate  # samples ahead at which the extrapolation reaches the limit
+    if a_max >= npv:
+        return npv + 1, edge
+    if a_max < 1.0:
+        return 0, edge
+    return int(a_max), edge
+
+
+@njit(cache=True)
+def amc_rate_attitude_ff(cp, i, c, z, rate):
+    """Rate-mode preview feed-forward of actuator i from attitude channel c (0: theta_d, 1:
+    phi_d): sum_s F_s[i, 6 + c] clip(z + a_s rate, -lim, lim) over the window, from the
+    cumulative gains stored after the deterministic table (O(1); docs/amc.md)."""
+    npv = int(cp[CA_NP])
+    w = npv + 2
+    base = CA_TAB + int(cp[CA_NTAB]) * N_TAB
+    lim = cp[CA_PITCH_LIM] if c == 0 else cp[CA_ROLL_LIM]
+    m, edge = _clip_count(z, rate, lim, npv)
+    o0 = base + (2 * c) * 4 * w + i * w
+    o1 = base + (2 * c + 1) * 4 * w + i * w
+    return z * cp[o0 + m] + rate * cp[o1 + m] + edge * (cp[o0 + npv + 1] - cp[o0 + m])
+
+
 @njit(cache=True)
 def amc_step(k, row, s, cp, cs, cout):
     """LQ tracking with preview (eqs. 73-76, derivation in docs/amc.md):
     u = K1 x + K3 w + sum_j F_j z(k+1+j) + F_tail z(k+Np), clipped to the actuator limit.
     With known future disturbances the preview sum is precomputed per sample (table); with held
-    or extrapolated ones it reduces to two 4 x 8 products, so a step costs O(4 x 17).
+    or extrapolated ones it reduces to two 4 x 8 products, so a step costs O(4 x 17). The
+    extrapolated desired attitude (rate mode) is clipped to the roll and pitch limits, through
+    cumulative sums of the gains (O(1) per channel).
 
     x is the 17-state of eq. (13) measured from the plant, with the static suspension and tire
     compressions removed (eqs. 88-89); w = [road velocities, M_x, M_y] (eq. 71).
@@ -352,6 +388,7 @@ def amc_step(k, row, s, cp, cs, cout):
         cs[CSA_RATE + j] += al * (z[j] - cs[CSA_PREV + j] - cs[CSA_RATE + j])
         rate[j] = cs[CSA_RATE + j]
         cs[CSA_PREV + j] = z[j]
+    rate_mode = mode == AMC_RATE and not deterministic
     for i in range(4):
         acc = 0.0
         for j in range(17):
@@ -361,11 +398,15 @@ def amc_step(k, row, s, cp, cs, cout):
         if deterministic:
             # exact preview sum over the window, precomputed from the known future
             acc += cp[CA_TAB + kk * N_TAB + i]
+        elif rate_mode:
+            for j in range(6):
+                acc += cp[CA_FSUM + i * N_Z + j] * z[j] + cp[CA_FRATE + i * N_Z + j] * rate[j]
+            # the extrapolated desired attitude, clipped to the limits of eq. (80)
+            acc += amc_rate_attitude_ff(cp, i, 0, z[6], rate[6])
+            acc += amc_rate_attitude_ff(cp, i, 1, z[7], rate[7])
         else:
             for j in range(N_Z):
                 acc += cp[CA_FSUM + i * N_Z + j] * z[j]
-                if mode == AMC_RATE:
-                    acc += cp[CA_FRATE + i * N_Z + j] * rate[j]
         fmax = cp[CA_FMAX]
         cout[O_FACT + i] = min(max(acc, -fmax), fmax)
     cout[O_ROLL_REF] = ph_d
