@@ -87,7 +87,7 @@ def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
     KN._rhs(KN.MODEL_14, x, s, p, code, tc, lin, dx, aux, False, True)
     widx = np.zeros(4, dtype=np.int64)
     lam, tw, tu, tv, tr = (np.zeros(4) for _ in range(5))
-    KN._spin_rates(KN.MODEL_14, code, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr)
+    KN._spin_rates(KN.MODEL_14, x, s, p, aux, widx, lam, tw, tu, tv, tr)
     for i in range(4):
         j = L.OMEGA + i
         e = 1e-5 * max(abs(x[j]), 1.0)

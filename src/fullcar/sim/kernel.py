@@ -309,7 +309,7 @@ def _accumulate(k, row, mt):
 
 
 @njit(cache=True)
-def auto_substeps(dt, x, model, tire, p, tc, limits):
+def auto_substeps(dt, x, model, p, limits):
     """Number of RK4 sub-steps for the next sample so that h * lambda <= LIM_STAB.
 
     The wheel spins are integrated exponentially with their local stiffness
@@ -358,7 +358,7 @@ def _phis(z):
 
 
 @njit(cache=True)
-def _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr):
+def _spin_rates(model, x, s, p, aux, widx, lam, tw, tu, tv, tr):
     """Linear parts and coordinates of the four wheel-spin modes for the exponential step.
 
     The stiff coordinate of wheel i is its slip velocity with the geometry frozen at the step
@@ -530,7 +530,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             break
         ns = nsub
         if ns <= 0:
-            ns = auto_substeps(dt, x, model, tire, p, tc, limits)
+            ns = auto_substeps(dt, x, model, p, limits)
         h = dt / ns
         for jsub in range(ns):
             ts = t + jsub * h
@@ -540,7 +540,7 @@ def run_single(model, tire, ctrl, x0, p, tc, lin, tt, tab, dt, nsub, nout, cp, l
             # exponential RK4 (Krogstad 2005) on the wheels' slip coordinates sigma with the
             # linear part -lambda_i; classic RK4 on every other state (the same method with a
             # zero linear part); the wheel speeds follow from sigma and the stage's u, v, r
-            iu, iv, ir = _spin_rates(model, tire, x, s, p, tc, aux, widx, lam, tw, tu, tv, tr)
+            iu, iv, ir = _spin_rates(model, x, s, p, aux, widx, lam, tw, tu, tv, tr)
             spin = iu >= 0
             if spin:
                 for i in range(4):
