@@ -9,6 +9,7 @@ from numba import njit
 from ..tires.kernels import TIRE_COMBINED, tire_forces_slope
 from .layout import (
     A_ALPHA,
+    A_DFXW,
     A_FACT,
     A_FX,
     A_FXG,
@@ -149,3 +150,20 @@ def load_corner(aux, i):
     (fx, fy, fxg, fyg, alpha, kappa)."""
     return (aux[A_FX + i], aux[A_FY + i], aux[A_FXG + i], aux[A_FYG + i], aux[A_ALPHA + i],
             aux[A_KAPPA + i])
+
+
+@njit(cache=True, inline="always")
+def rhs_corner_forces(aux, reuse, full, i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega,
+                      mu_road, p, tc):
+    """:func:`corner_forces` as a right-hand side calls it. ``reuse``: the state and maneuver
+    inputs are those of the last call and only the commands changed; the tire forces do not depend
+    on them (torques act on the wheel spin, active forces on the suspension), so the forces stored
+    in aux are returned. ``full``: also store R dFx/domega in aux (A_DFXW) for the exponential
+    wheel-spin step. Returns (fx, fy, fxg, fyg, alpha, kappa)."""
+    if reuse:
+        return load_corner(aux, i)
+    fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz,
+                                                         radius, omega, mu_road, p, tc, full)
+    if full:
+        aux[A_DFXW + i] = dfxw
+    return fx, fy, fxg, fyg, alpha, kappa

@@ -14,11 +14,10 @@ import math
 
 from numba import njit
 
-from .corner import corner_forces, load_corner, store_corner, wheel_torque
+from .corner import rhs_corner_forces, store_corner, wheel_torque
 from .layout import (
     A_AX,
     A_AY,
-    A_DFXW,
     A_MX,
     A_MY,
     A_STEER,
@@ -73,17 +72,10 @@ def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
         om = x[H_OMEGA + i]
         cd_i = cdel if i < 2 else 1.0
         sd_i = sdel if i < 2 else 0.0
-        if reuse:
-            # same state and maneuver inputs as the last call, new commands: the tire forces
-            # do not depend on the commands (torques act on the wheel spin, active forces on the
-            # suspension), so they are taken from aux instead of evaluated again
-            fx, fy, fxg, fyg, alpha, kappa = load_corner(aux, i)
-        else:
-            fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(
-                i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i], p, tc, full
-            )
-            if full:
-                aux[A_DFXW + i] = dfxw
+        fx, fy, fxg, fyg, alpha, kappa = rhs_corner_forces(
+            aux, reuse, full, i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i],
+            p, tc
+        )
         tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
         dx[H_OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (5)
         sum_fxg += fxg
