@@ -16,7 +16,8 @@ import numpy as np
 import fullcar
 from fullcar import maneuvers as M
 from fullcar.analysis import stability_map
-from fullcar.control import AMC, ESC
+from fullcar.control import AMC
+from fullcar.control import ESC
 
 
 def best(fn, n=5):
@@ -127,9 +128,9 @@ def main() -> None:
              f"{t:8.2f} s  ({1681 * 2.5 / t:,.0f} vehicle-s/s)")
 
     print("\n4. solve_ivp on the same right-hand side (2 s of the maneuver, combined)")
-    t_ivp = best(lambda: fullcar.simulate(car, man, tire="combined", method="RK45",
-                                          duration=2.0), n=1)
-    t_rk4 = best(lambda: fullcar.simulate(car, man, tire="combined", duration=2.0))
+    short = man.with_duration(2.0)
+    t_ivp = best(lambda: fullcar.simulate(car, short, tire="combined", method="RK45"), n=1)
+    t_rk4 = best(lambda: fullcar.simulate(car, short, tire="combined"))
     line("solve_ivp RK45 (rtol 1e-9)", f"{t_ivp:8.3f} s")
     line("compiled RK4", f"{t_rk4 * 1e3:8.2f} ms  (ratio {t_ivp / t_rk4:,.0f}x)")
 

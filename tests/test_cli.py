@@ -67,7 +67,7 @@ def test_run_event_exit_code(tmp_path, capsys):
 
 def test_help_and_list_do_not_compile():
     code = ("from fullcar.cli import main; main(['list']); "
-            "import fullcar.sim.kernel as k, fullcar.tires.models as t; "
+            "import fullcar.sim.loop as k, fullcar.tires.models as t; "
             "print('CLEAN' if not (k.run_batch.signatures or k.run_single.signatures "
             "or t._fx_loop.signatures) else 'COMPILED')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -8,9 +8,12 @@ Public API (everything else is internal)::
     man = fullcar.maneuvers.step_steer(speed_kph=60, steer_deg=0.5)
     res = fullcar.simulate(car, man, model="14dof", tire="pacejka")
     res["yaw_rate"]
+
+This module is the top of the layers (docs/architecture.md): it may import any of them, and
+none of them imports it.
 """
 
-__version__ = "0.2.0"
+from ._version import __version__
 
 
 def _configure_numba_cache() -> None:
@@ -44,11 +47,34 @@ def _configure_numba_cache() -> None:
 
 _configure_numba_cache()
 
-from . import analysis, control, maneuvers  # noqa: E402
-from .params import ParameterError, Vehicle, load_vehicle, vehicle  # noqa: E402
-from .sim.results import BatchResult, Event, SimResult  # noqa: E402
-from .sim.runner import MODELS, Limits, max_stable_step, simulate  # noqa: E402
-from .tires import TIRE_MODELS, LinearTire, Pacejka89  # noqa: E402
+from . import analysis  # noqa: E402
+from . import control  # noqa: E402
+from . import maneuvers  # noqa: E402
+from .params import ParameterError  # noqa: E402
+from .params import Vehicle  # noqa: E402
+from .params import load_vehicle  # noqa: E402
+from .params import vehicle  # noqa: E402
+from .sim import results as _results  # noqa: E402
+from .sim.results import BatchResult  # noqa: E402
+from .sim.results import Event  # noqa: E402
+from .sim.results import SimResult  # noqa: E402
+from .sim.runner import MODELS  # noqa: E402
+from .sim.runner import Limits  # noqa: E402
+from .sim.runner import max_stable_step  # noqa: E402
+from .sim.runner import simulate  # noqa: E402
+from .tires import TIRE_MODELS  # noqa: E402
+from .tires import LinearTire  # noqa: E402
+from .tires import Pacejka89  # noqa: E402
+
+
+def _plot_result(res, names=None, *, ax=None):
+    """:meth:`SimResult.plot`: the plotting layer, imported when first asked for."""
+    from .plotting import plot_signals
+
+    return plot_signals(res, names, ax=ax)
+
+
+_results.set_plotter(_plot_result)
 
 __all__ = [
     "MODELS",

@@ -27,9 +27,9 @@ def _prepare_out(out: str, force: bool) -> Path:
 def _cmd_list(args) -> int:
     from .control import CONTROLLERS
     from .maneuvers import NAMES
+    from .models.dispatch import MODEL_DOCS
     from .params import PRESETS
     from .sim.integrators import METHODS
-    from .sim.runner import MODEL_DOCS
     from .tires import TIRE_MODELS
 
     print("vehicles:   " + ", ".join(PRESETS) + "  (or a .toml file)")
@@ -92,26 +92,27 @@ def _build_maneuver(args):
 
 
 def _cmd_run(args) -> int:
-    from . import simulate, vehicle
-    from .plotting import plot_signals
+    from .params import vehicle
+    from .plotting import save_signals
+    from .sim.runner import simulate
 
     m = _build_maneuver(args)
+    if args.duration is not None:
+        m = m.with_duration(args.duration)
     vname = args.vehicle or m.vehicle or "neutral"
     try:
         car = vehicle(vname)
     except ValueError as e:
         raise CLIError(str(e)) from None
     out = _prepare_out(args.out, args.force)
-    res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt,
-                   duration=args.duration)
+    res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt)
     stem = f"{m.name}_{args.model}_{args.tire}_{args.control or 'none'}"
     res.to_csv(out / f"{stem}.csv", overwrite=args.force)
     names = [n for n in ("speed", "yaw_rate", "beta", "ay", "roll", "steer") if n in res]
     if "yaw_rate" not in res:
         names = ["roll", "pitch", "w", "fz_fl"]
-    fig = plot_signals(res, names)
-    fig.suptitle(f"{m.description} - {args.model}, {args.tire}, control {args.control or 'none'}")
-    fig.savefig(out / f"{stem}.png", dpi=100)
+    save_signals(res, names, out / f"{stem}.png", title=f"{m.description} - {args.model}, "
+                 f"{args.tire}, control {args.control or 'none'}")
     summary = {"vehicle": car.name, "maneuver": m.name, **res.meta, **res.summary()}
     (out / f"{stem}.json").write_text(json.dumps(summary, indent=2, default=float))
     print(f"wrote {out / stem}.csv, .png, .json")
@@ -137,7 +138,8 @@ def _grid(text: str):
 
 
 def _cmd_reproduce(args) -> int:
-    from .report import EXPERIMENTS, reproduce
+    from .report import EXPERIMENTS
+    from .report import reproduce
 
     if args.only:
         bad = [n for n in args.only if n not in EXPERIMENTS]
@@ -155,8 +157,9 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_stability(args) -> int:
-    from . import vehicle
-    from .analysis import StabilityCriterion, stability_map
+    from .analysis import StabilityCriterion
+    from .analysis import stability_map
+    from .params import vehicle
     from .plotting import plot_stability_map
 
     out = _prepare_out(args.out, args.force)

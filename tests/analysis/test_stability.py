@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 import fullcar
-from fullcar.analysis import StabilityCriterion, classify, stability_map
+from fullcar.analysis import StabilityCriterion
+from fullcar.analysis import classify
+from fullcar.analysis import stability_map
 
 T = np.linspace(0.0, 3.0, 601)
 U0 = 50 / 3.6

@@ -9,8 +9,12 @@ import scipy.linalg as sla
 import fullcar
 from fullcar import maneuvers as M
 from fullcar.control import AMC
-from fullcar.control.amc import cost_matrices, desired_attitude, uncontrollable_directions
-from fullcar.models.layout import IN_MU, IN_MX, N_INPUT
+from fullcar.control.amc import cost_matrices
+from fullcar.control.amc import desired_attitude
+from fullcar.control.amc import uncontrollable_directions
+from fullcar.layouts.plant import IN_MU
+from fullcar.layouts.plant import IN_MX
+from fullcar.layouts.plant import N_INPUT
 from fullcar.models.vertical7 import linear_matrices
 
 
@@ -181,7 +185,7 @@ def test_preview_tables_from_logged_moments(neutral):
     """The compiled deterministic tables equal an independent NumPy construction: moments
     interpolated from a pass logged every 4th sample (held after the last valid one), smoothed
     forward and backward by the 2 Hz low-pass, desired attitude by eq. (80), road velocities."""
-    from fullcar.sim import signals as S
+    from fullcar.layouts import signals as S
 
     amc = AMC(neutral)
     dt, dec, n = 0.005, 4, 401
@@ -229,11 +233,13 @@ def test_rate_preview_clips_the_extrapolated_attitude(neutral, preview_time):
     """Rate mode: the desired attitude extrapolated over the window, z + a_s rate, is clipped to
     the roll and pitch limits (eq. 80) before the preview gains act on it; the O(1) cumulative
     form equals the brute-force sum."""
-    from fullcar.control import kernels as K
+    from fullcar.control.amc_kernels import amc_rate_attitude_ff
+    from fullcar.layouts.control import CA_BASE
+    from fullcar.layouts.control import Z_THETA
 
     amc = AMC(neutral, preview="rate", preview_time=preview_time)
     cp_block = amc.params(dt=0.005, model="7dof-v")
-    cp = np.concatenate([np.zeros(K.CA_BASE), cp_block])
+    cp = np.concatenate([np.zeros(CA_BASE), cp_block])
     d = amc.design(0.005)
     F, npv = d["F"], d["np"]
     ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
@@ -246,6 +252,6 @@ def test_rate_preview_clips_the_extrapolated_attitude(neutral, preview_time):
         rate = rng.choice([0.0, rng.normal() * 0.01, rng.normal() * 0.1])
         vals = np.clip(z + ahead * rate, -lim, lim)
         for i in range(4):
-            want = float(F[:, i, 6 + c] @ vals)
-            got = K.amc_rate_attitude_ff(cp, i, c, z, rate)
+            want = float(F[:, i, Z_THETA + c] @ vals)
+            got = amc_rate_attitude_ff(cp, i, c, z, rate)
             assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * np.abs(F).max())

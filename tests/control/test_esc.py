@@ -9,7 +9,12 @@ import fullcar
 from fullcar import maneuvers as M
 from fullcar.control import ESC
 from fullcar.control.esc import reference_yaw_rate
-from fullcar.control.kernels import ESC_TV, ESC_VARIABLE, esc_allocate, esc_kappas
+from fullcar.control.esc_kernels import ESC_CONSTANT
+from fullcar.control.esc_kernels import ESC_TV
+from fullcar.control.esc_kernels import ESC_VARIABLE
+from fullcar.control.esc_kernels import esc_allocate
+from fullcar.control.esc_kernels import esc_kappas
+from fullcar.layouts import control as LC
 
 
 @pytest.fixture(scope="module")
@@ -89,9 +94,12 @@ def test_constant_and_variable_speed_laws(oversteer):
 
 
 def test_kappas_reduce_to_constant_speed_form():
-    args = (20.0, 0.0, 0.0, 0.0, 1.0, 0.5, 1760.0, 2500.0, 0.75, 0.75, 1.25, 1.25)
-    kv = esc_kappas(ESC_VARIABLE, *args)
-    kc = esc_kappas(1, *args)
+    cp = np.zeros(LC.N_CE)
+    for name, value in dict(rho_yaw=1.0, rho_s=0.5, mt=1760.0, jz=2500.0, a=0.75, b=0.75,
+                            c=1.25, d=1.25).items():
+        cp[LC.ESC_PARAMS.offset(name)] = value
+    kv = esc_kappas(ESC_VARIABLE, 20.0, 0.0, 0.0, 0.0, cp)
+    kc = esc_kappas(ESC_CONSTANT, 20.0, 0.0, 0.0, 0.0, cp)
     assert np.allclose(kv, kc, rtol=1e-12)
 
 

@@ -10,7 +10,7 @@ import fullcar
 from fullcar import maneuvers as M
 from fullcar.models.equilibrium import static_equilibrium
 from fullcar.models.full14 import energy14_series
-from fullcar.models.layout import pack_vehicle
+from fullcar.params.packed import pack_vehicle
 
 
 def test_rest_holds_still(neutral):
@@ -153,7 +153,7 @@ def test_roll_limit_event(neutral):
     r = fullcar.simulate(neutral, M.step_steer(speed_kph=60, steer_deg=2, duration=4.0),
                          limits=fullcar.Limits(roll=math.radians(1.0)))
     assert len(r.events) == 1 and r.events[0].kind == "roll_limit"
-    assert r.events[0].values["angle_deg"] > 1.0
+    assert r.events[0].values["angle"] > math.radians(1.0)
     assert r.time[-1] == pytest.approx(r.events[0].time)
     assert r.time[-1] < 4.0
 
@@ -183,29 +183,35 @@ def test_pitch_limit_event(neutral):
     m = M.from_table(t, np.zeros(4), torque_nm=tq, speed_kph=80)
     r = fullcar.simulate(neutral, m, limits=fullcar.Limits(pitch=math.radians(0.5)))
     assert [e.kind for e in r.events] == ["pitch_limit"]
-    assert r.events[0].values["angle_deg"] > 0.5
+    assert r.events[0].values["angle"] > math.radians(0.5)
 
 
 def test_nan_state_stops_with_event(neutral):
     """A non-finite state stops the run at once with an event naming the state."""
-    from fullcar.models.layout import N_STATE_14, U, pack_vehicle
-    from fullcar.sim import kernel as KN
-    from fullcar.sim import signals as S
+    from fullcar.layouts import run as LR
+    from fullcar.layouts.plant import N_STATE_14
+    from fullcar.layouts.plant import U
+    from fullcar.layouts.signals import N_SIG
+    from fullcar.models.dispatch import MODEL_14
+    from fullcar.sim.loop import run_batch
+    from fullcar.tires import TIRE_PACEJKA
 
     m = M.straight(speed_kph=50, duration=1.0)
-    x0 = fullcar.simulate(neutral, m, duration=0.01).states[0].copy()
+    x0 = fullcar.simulate(neutral, m.with_duration(0.01)).states[0].copy()
     x0[U] = np.nan
     nout = 11
-    out = np.empty((1, nout, S.N_SIG))
+    out = np.empty((1, nout, N_SIG))
     xout = np.empty((1, nout, N_STATE_14))
-    ev = np.empty((1, KN.N_EVENT))
-    mt = np.empty((1, KN.N_METRIC))
-    lim = np.array([1.0, 1.0, 0.5, 0.0, 80.0, 2.5])
-    KN.run_batch(KN.MODEL_14, 1, 0, x0[None], pack_vehicle(neutral)[None],
-                 fullcar.Pacejka89().coefficients, np.zeros((1, 1)), m.time, m.table, 0.005, 0,
-                 nout, np.zeros((1, 1)), lim, out, xout, ev, mt, 1)
-    assert ev[0, KN.E_KIND] == KN.EV_NAN and ev[0, KN.E_TIME] == 0.0
-    assert int(ev[0, KN.E_VALUE]) == U and ev[0, KN.E_NVALID] == 1
+    rec = np.empty((1, LR.N_RECORD))
+    cfg = LR.RUN_CONFIG.pack(dict(model=MODEL_14, tire=TIRE_PACEJKA, ctrl=0, nsub=0, nout=nout,
+                                  dec=1)).astype(np.int64)
+    settings = LR.RUN_SETTINGS.pack(dict(dt=0.005, roll=1.0, pitch=1.0, liftoff_time=0.5,
+                                         lat_coef=0.0, rate0=80.0, stab=2.5))
+    run_batch(cfg, settings, x0[None], pack_vehicle(neutral)[None],
+              fullcar.Pacejka89().coefficients, np.zeros((1, 1)), m.time, m.table,
+              np.zeros((1, 1)), out, xout, rec)
+    assert rec[0, LR.E_KIND] == LR.EV_NAN and rec[0, LR.E_TIME] == 0.0
+    assert int(rec[0, LR.E_VALUE]) == U and rec[0, LR.E_NVALID] == 1
 
 
 def test_bad_initial_values_and_tire_coefficients(neutral):

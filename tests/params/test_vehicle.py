@@ -7,7 +7,11 @@ import numpy as np
 import pytest
 
 import fullcar
-from fullcar.params import GRAVITY, PRESETS, ParameterError, Vehicle, load_vehicle
+from fullcar.params import GRAVITY
+from fullcar.params import PRESETS
+from fullcar.params import ParameterError
+from fullcar.params import Vehicle
+from fullcar.params import load_vehicle
 
 
 def test_presets_match_table_4_1():
@@ -99,8 +103,9 @@ def _write(tmp_path, text):
 
 
 def _base_text():
-    return fullcar.vehicle("neutral").to_toml.__self__ and __import__(
-        "fullcar.params.vehicle", fromlist=["x"])._to_toml_text(fullcar.vehicle("neutral"))
+    from fullcar.params.vehicles import _to_toml_text
+
+    return _to_toml_text(fullcar.vehicle("neutral"))
 
 
 @pytest.mark.parametrize(

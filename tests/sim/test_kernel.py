@@ -1,15 +1,23 @@
 """Compiled loop internals: the exponential wheel-spin integrator and the reuse of tire forces."""
 
-from decimal import Decimal, getcontext
+from decimal import Decimal
+from decimal import getcontext
 
 import numpy as np
 import pytest
 
 import fullcar
 from fullcar import maneuvers as M
-from fullcar.models import layout as L
+from fullcar.layouts import plant as L
+from fullcar.layouts.run import N_SPIN
+from fullcar.layouts.run import SC_LAM
+from fullcar.models.dispatch import MODEL_7H
+from fullcar.models.dispatch import MODEL_14
+from fullcar.models.dispatch import rhs
+from fullcar.models.dispatch import spin_modes
 from fullcar.models.equilibrium import initial_state
-from fullcar.sim import kernel as KN
+from fullcar.params.packed import pack_vehicle
+from fullcar.sim.expstep import phis
 from fullcar.tires import Pacejka89
 from fullcar.tires.kernels import TIRE_COMBINED
 
@@ -30,7 +38,7 @@ def _phis_exact(z: float):
 @pytest.mark.parametrize("z", [-60.0, -7.5, -1.0, -0.999, -0.3, -1e-4, -1e-12, 0.0, 1e-6,
                                0.5, 1.0, 2.0])
 def test_phi_functions_to_rounding(z):
-    got = KN._phis(z)
+    got = phis(z)
     want = _phis_exact(z)
     np.testing.assert_allclose(got, want, rtol=2e-15, atol=0)
 
@@ -73,7 +81,7 @@ def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
     from fullcar.tires import TIRE_MODELS
 
     code = TIRE_MODELS[tire]
-    p = L.pack_vehicle(neutral, 2.0)
+    p = pack_vehicle(neutral, 2.0)
     tc = Pacejka89().coefficients
     x = initial_state("14dof", p, code, tc, speed=15.0, lateral_velocity=0.3, yaw_rate=0.1)
     x[L.OMEGA : L.OMEGA + 4] *= omega_factor
@@ -84,10 +92,10 @@ def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
     lin = np.zeros((1, 1))
     aux = np.zeros(L.N_AUX)
     dx = np.empty(x.size)
-    KN._rhs(KN.MODEL_14, x, s, p, code, tc, lin, dx, aux, False, True)
-    widx = np.zeros(4, dtype=np.int64)
-    lam, tw, tu, tv, tr = (np.zeros(4) for _ in range(5))
-    KN._spin_rates(KN.MODEL_14, x, s, p, aux, widx, lam, tw, tu, tv, tr)
+    rhs(MODEL_14, x, s, p, code, tc, lin, dx, aux, False, True)
+    sc = np.zeros((4, N_SPIN))
+    spin_modes(MODEL_14, x, s, p, aux, sc)
+    lam = sc[:, SC_LAM]
     for i in range(4):
         j = L.OMEGA + i
         e = 1e-5 * max(abs(x[j]), 1.0)
@@ -96,7 +104,7 @@ def test_spin_stiffness_is_the_local_derivative(neutral, tire, omega_factor):
             y = x.copy()
             y[j] += sign * e
             dy = np.empty(x.size)
-            KN._rhs(KN.MODEL_14, y, s, p, code, tc, lin, dy, np.zeros(L.N_AUX))
+            rhs(MODEL_14, y, s, p, code, tc, lin, dy, np.zeros(L.N_AUX))
             d.append(dy[j])
         fd = -(d[0] - d[1]) / (2 * e)
         assert lam[i] == pytest.approx(fd, rel=1e-5, abs=1e-3), (i, lam[i], fd)
@@ -126,8 +134,8 @@ def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
     """After a controller changes the commands, the loop re-evaluates the right-hand side with
     the stored tire forces (reuse=True); that must equal a fresh evaluation bit for bit, and so
     must an inner-stage evaluation that skips the logged-only outputs."""
-    code = KN.MODEL_14 if model == "14dof" else KN.MODEL_7H
-    p = L.pack_vehicle(neutral, 2.0)
+    code = MODEL_14 if model == "14dof" else MODEL_7H
+    p = pack_vehicle(neutral, 2.0)
     tc = Pacejka89().coefficients
     x = initial_state(model, p, TIRE_COMBINED, tc, speed=20.0, lateral_velocity=0.4,
                       yaw_rate=0.2)
@@ -139,18 +147,18 @@ def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
     lin = np.zeros((1, 1))
     dx0 = np.empty(x.size)
     aux = np.zeros(L.N_AUX)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx0, aux, False, True)
+    rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx0, aux, False, True)
     s[L.S_TORQUE : L.S_TORQUE + 4] = [0.0, 0.0, -400.0, 250.0]
     s[L.S_FACT : L.S_FACT + 4] = [800.0, -800.0, 300.0, -300.0]
     dx_reuse = np.empty(x.size)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_reuse, aux, True, True)
+    rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_reuse, aux, True, True)
     dx_fresh = np.empty(x.size)
     aux2 = np.zeros(L.N_AUX)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_fresh, aux2, False, True)
+    rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_fresh, aux2, False, True)
     assert np.array_equal(dx_reuse, dx_fresh)
     assert np.array_equal(aux, aux2)
     assert not np.array_equal(dx0, dx_fresh)
     # an inner-stage evaluation (full=False) skips outputs only, never dynamics
     dx_stage = np.empty(x.size)
-    KN._rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_stage, np.zeros(L.N_AUX))
+    rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_stage, np.zeros(L.N_AUX))
     assert np.array_equal(dx_stage, dx_fresh)

@@ -98,7 +98,6 @@ def test_7dof_vertical_plant(neutral):
         ({"dt": 0.0}, r"dt = 0.0 s is out of range"),
         ({"dt": -1e-3}, r"dt = -0.001 s is out of range"),
         ({"dt": 0.05, "substeps": 1}, r"too large for stability.*allowed \(0, "),
-        ({"duration": 0.0}, r"duration = 0.0 s is out of range"),
         ({"substeps": 0}, r"substeps = 0 must be an integer >= 1"),
         ({"initial": {"spin": 1}}, r"unknown initial keys"),
         ({"initial": {"speed": -3.0}}, r"initial speed"),
@@ -118,6 +117,8 @@ def test_bad_maneuvers():
         M.step_steer(speed_kph=-10)
     with pytest.raises(M.ManeuverError, match="duration"):
         M.step_steer(duration=0)
+    with pytest.raises(M.ManeuverError, match=r"duration = 0.0 s is out of range"):
+        M.step_steer().with_duration(0.0)
     with pytest.raises(M.ManeuverError, match="45"):
         M.step_steer(steer_deg=60)
     with pytest.raises(ValueError, match="unknown maneuver 'slalom'; valid: tire-small"):

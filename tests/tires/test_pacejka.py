@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from fullcar.tires import LinearTire, Pacejka89
+from fullcar.tires import LinearTire
+from fullcar.tires import Pacejka89
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,14 @@
 """Analysis: metrics, stability maps and test procedures."""
 
-from .metrics import integrate, lr_difference, rms, value_at
-from .stability import StabilityCriterion, StabilityMap, classify, classify_metrics, stability_map
+from .metrics import integrate
+from .metrics import lr_difference
+from .metrics import rms
+from .metrics import value_at
+from .stability import StabilityCriterion
+from .stability import StabilityMap
+from .stability import classify
+from .stability import classify_metrics
+from .stability import stability_map
 
 __all__ = ["StabilityCriterion", "StabilityMap", "classify", "classify_metrics", "integrate",
            "lr_difference", "rms", "stability_map", "value_at"]

@@ -27,6 +27,4 @@ def integrate(t, y) -> np.ndarray:
     """Cumulative trapezoidal integral of y over t, starting at 0."""
     t = np.asarray(t, float)
     y = np.asarray(y, float)
-    out = np.zeros_like(y)
-    out[1:] = np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))
-    return out
+    return np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])

@@ -9,7 +9,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params.fields import param, validate_dataclass
+from .. import maneuvers as M
+from ..params.fields import param
+from ..params.fields import validate_dataclass
+from ..sim.runner import Limits
+from ..sim.runner import simulate
+from ..units import kph_to_mps
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -117,9 +122,6 @@ def stability_map(vehicle, *, control=None, speed_kph: float = 50.0, yaw_rates=N
     and runs to ``criterion.time_limit`` in one compiled batch (in chunks of ``chunk`` runs);
     ``progress(done, total)`` is called after each chunk.
     """
-    from .. import maneuvers as M
-    from ..sim.runner import Limits, simulate
-
     c = criterion or StabilityCriterion()
     nr, nv = grid
     yr = np.radians(np.linspace(-100, 100, nr)) if yaw_rates is None else np.asarray(yaw_rates)
@@ -134,7 +136,7 @@ def stability_map(vehicle, *, control=None, speed_kph: float = 50.0, yaw_rates=N
     stable = np.zeros(len(inits), bool)
     reasons = np.empty(len(inits), dtype=object)
     traj = []
-    u0 = speed_kph / 3.6
+    u0 = kph_to_mps(speed_kph)
     for start in range(0, len(inits), chunk):
         part = inits[start : start + chunk]
         res = simulate(vehicle, man, model=model, tire=tire, control=control, dt=dt,

@@ -1,111 +1,18 @@
-"""Controllers: sliding-mode ESC (section 3.1) and LQ attitude motion control (section 3.2)."""
+"""Controllers: sliding-mode ESC (section 3.1) and LQ attitude motion control (section 3.2).
 
-from __future__ import annotations
+Modules: ``esc`` / ``esc_kernels`` (the ESC and its compiled law), ``amc`` / ``amc_kernels``
+(the AMC's design and its compiled step), ``preview`` / ``preview_kernels`` (the deterministic
+preview), ``step`` (the per-sample dispatch), ``resolve`` (names and objects to packed
+parameters).
+"""
 
-import numpy as np
+from .amc import AMC
+from .amc import AMCWeights
+from .esc import ESC
+from .esc import ESCGains
+from .preview import deterministic_preview
+from .resolve import CONTROLLERS
+from .resolve import resolve_control
 
-from . import kernels as K
-from .amc import AMC, AMCWeights
-from .esc import ESC, ESCGains
-
-CONTROLLERS = {
-    "none": "no controller (passive vehicle)",
-    "esc": "sliding-mode ESC, variable-speed law, rear differential braking (eqs. 47-64)",
-    "esc-cv": "sliding-mode ESC, constant-speed law (eqs. 65-67)",
-    "esc-tv": "sliding-mode ESC with torque vectoring: brake one rear wheel, drive the other",
-    "amc": "LQ attitude motion control with 0.3 s deterministic preview (eqs. 68-80)",
-    "esc+amc": "ESC and AMC integrated in the same loop (section 3.3); also esc-tv+amc, ...",
-}
-"""Controller names accepted by :func:`fullcar.simulate` with a one-line description."""
-
-_ESC_NAMES = {"esc": "variable", "esc-cv": "constant", "esc-tv": "tv"}
-
-
-def _controllers_for(control, vehicle):
-    """List of controller objects for a name, an object or a list of them."""
-    items = control if isinstance(control, (list, tuple)) else [control]
-    out = []
-    for c in items:
-        if isinstance(c, str):
-            for part in c.split("+"):
-                if part in _ESC_NAMES:
-                    out.append(ESC(vehicle, _ESC_NAMES[part]))
-                elif part == "amc":
-                    out.append(AMC(vehicle))
-                else:
-                    raise ValueError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
-        else:
-            out.append(c)
-    return out
-
-
-def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, statics=None,
-                    tables=None):
-    """Controller code, parameter array (nb, ncp), metadata string and the AMC objects (one per
-    run, or None) for ``control``. ``statics[b]`` = (x_s, x_t) static compressions of run b;
-    ``tables[b]`` its deterministic preview table (None for the first pass)."""
-    nb = len(vehicles)
-    if control is None or control == "none":
-        return K.CTRL_NONE, np.zeros((nb, 1)), "none", [None] * nb
-    rows = []
-    code = K.CTRL_NONE
-    names: list[str] = []
-    amcs = []
-    by_vehicle: dict = {}
-    for v in vehicles:
-        # one set of controller objects (and so one design) per distinct vehicle
-        if id(v) not in by_vehicle:
-            by_vehicle[id(v)] = _controllers_for(control, v)
-    ff: list = [None] * nb
-    if tables is not None:
-        # deterministic preview feed-forward of all runs, one parallel call per AMC object
-        groups: dict = {}
-        for b, v in enumerate(vehicles):
-            amc_b = next((c for c in by_vehicle[id(v)] if isinstance(c, AMC)), None)
-            if amc_b is not None and tables[b] is not None:
-                groups.setdefault(id(amc_b), (amc_b, []))[1].append(b)
-        for amc_g, idx in groups.values():
-            for b, f in zip(idx, amc_g.feedforward_tables([tables[b] for b in idx], dt),
-                            strict=True):
-                ff[b] = f
-    for b, v in enumerate(vehicles):
-        ctrls = by_vehicle[id(v)]
-        block = np.zeros(K.N_CE)
-        extra = np.zeros(0)
-        code = K.CTRL_NONE
-        names = []
-        amc = None
-        for c in ctrls:
-            if isinstance(c, ESC):
-                if code & K.CTRL_ESC:
-                    raise ValueError("only one ESC may be given")
-                if model == "7dof-v":
-                    raise ValueError("the ESC needs a horizontal plant (14dof or 7dof-h)")
-                code |= K.CTRL_ESC
-                block = c.params()
-                names.append(c.name)
-            elif isinstance(c, AMC):
-                if code & K.CTRL_AMC:
-                    raise ValueError("only one AMC may be given")
-                if model == "7dof-h":
-                    raise ValueError("the AMC needs a vertical plant (14dof or 7dof-v)")
-                code |= K.CTRL_AMC
-                extra = c.params(dt=dt, model=model, maneuver=maneuver,
-                                 static=None if statics is None else statics[b],
-                                 table=None if tables is None else tables[b],
-                                 feedforward=ff[b])
-                names.append("amc")
-                amc = c
-            else:
-                raise TypeError(f"control must be a name or a fullcar controller, got "
-                                f"{type(c).__name__}")
-        rows.append(np.concatenate([block, extra]))
-        amcs.append(amc)
-    n = max(r.size for r in rows)
-    cp = np.zeros((nb, n))
-    for b, r in enumerate(rows):
-        cp[b, : r.size] = r
-    return code, cp, "+".join(names), amcs
-
-
-__all__ = ["AMC", "CONTROLLERS", "ESC", "AMCWeights", "ESCGains", "resolve_control"]
+__all__ = ["AMC", "CONTROLLERS", "ESC", "AMCWeights", "ESCGains", "deterministic_preview",
+           "resolve_control"]

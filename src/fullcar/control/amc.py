@@ -10,13 +10,33 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from ..models.layout import L_PITCH, L_PITCH_RATE, L_ROLL, L_ROLL_RATE, L_ZC_DOT, L_ZS, L_ZT
+from ..layouts import control as LC
+from ..layouts.control import N_TAB
+from ..layouts.control import N_Z
+from ..layouts.control import Z_PHI
+from ..layouts.control import Z_THETA
+from ..layouts.plant import L_PITCH
+from ..layouts.plant import L_PITCH_RATE
+from ..layouts.plant import L_ROLL
+from ..layouts.plant import L_ROLL_RATE
+from ..layouts.plant import L_ZC_DOT
+from ..layouts.plant import L_ZS
+from ..layouts.plant import L_ZT
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_STATE_7V
 from ..models.vertical7 import linear_matrices
-from ..params.fields import param, validate_dataclass
-from ..params.vehicle import GRAVITY
-from . import kernels as K
+from ..params.fields import param
+from ..params.fields import validate_dataclass
+from ..units import STANDARD_GRAVITY
+from .amc_kernels import AMC_DETERMINISTIC
+from .amc_kernels import AMC_HOLD
+from .amc_kernels import AMC_RATE
+from .preview_kernels import amc_desired_series
+from .preview_kernels import amc_feedforward_batch
+from .preview_kernels import amc_preview_tables
+from .preview_kernels import lowpass_zero_lag
 
-PREVIEW_MODES = {"deterministic": K.AMC_DETERMINISTIC, "rate": K.AMC_RATE, "hold": K.AMC_HOLD}
+PREVIEW_MODES = {"deterministic": AMC_DETERMINISTIC, "rate": AMC_RATE, "hold": AMC_HOLD}
 """Preview information (section 3.2.2): future disturbances known (from a first pass of the same
 maneuver, iterated), the current rate of change extrapolated, or the current value held."""
 
@@ -60,7 +80,7 @@ def cost_matrices(A, B, D, rho):
         Q[L_ZT + i, L_ZT + i] += rho[9 + i]
     Q[L_PITCH, L_PITCH] += rho[7]
     Q[L_ROLL, L_ROLL] += rho[8]
-    R = Br.T @ W @ Br + np.diag(rho[13:17])
+    R = Br.T @ W @ Br + np.diag(rho[13:17])  # rho_14..17: the control forces
     N1 = Ar.T @ W @ Br
     N2 = Ar.T @ W @ Dr
     M1 = Dr.T @ W @ Br
@@ -92,13 +112,13 @@ def uncontrollable_directions(vehicle) -> np.ndarray:
     body), so the Riccati equation is solved on the 14-dimensional controllable subspace
     L x = 0 (docs/amc.md)."""
     xi, yi = vehicle.corner_x, vehicle.corner_y
-    q = np.zeros((4, 17))
-    for i in range(4):
+    q = np.zeros((N_CORNERS, N_STATE_7V))
+    for i in range(N_CORNERS):
         q[i, L_ZS + i] = 1.0
         q[i, L_ZT + i] = 1.0
         q[i, L_ROLL] = yi[i]
         q[i, L_PITCH] = -xi[i]
-    return np.stack([q[0] - q[1], q[0] - q[2], q[0] - q[3]])
+    return q[0] - q[1:]
 
 
 _DESIGNS: dict = {}
@@ -212,7 +232,7 @@ class AMC:
         A, B, D = linear_matrices(self.vehicle)
         A1f, B1f, D1f = discretize(A, B, D, dt, self.discretization)
         Qf, R, N1f, N2f, M1, M2 = cost_matrices(A, B, D, self.weights.rho())
-        Qtf = np.zeros((17, 2))
+        Qtf = np.zeros((N_STATE_7V, 2))
         Qtf[L_PITCH, 0] = self.weights.pitch_track
         Qtf[L_ROLL, 1] = self.weights.roll_track
         # controllable subspace: orthonormal basis T of {x : L x = 0}
@@ -236,7 +256,7 @@ class AMC:
         Gw = N2 + A1.T @ P @ D1 + (N1 + A1.T @ P @ B1) @ K3
         G = np.hstack([Gw, -Qt])  # b_k = Acl' b_{k+1} + G z_k  (docs/amc.md)
         npv = int(round(self.preview_time / dt))
-        F = np.empty((npv + 1, 4, K.N_Z))
+        F = np.empty((npv + 1, N_CORNERS, N_Z))
         M = np.eye(n)
         for j in range(npv):
             F[j] = K4 @ M @ G
@@ -271,36 +291,24 @@ class AMC:
         elif table is not None:
             ff = self.feedforward_table(table, dt)
         else:
-            ff = np.zeros((0, K.N_TAB))
-        clip = self._rate_clip_gains(d)
-        n = K.CA_TAB - K.CA_BASE + ff.size + clip.size
-        out = np.zeros(n)
-        o = -K.CA_BASE
+            ff = np.zeros((0, N_TAB))
         mode_code = PREVIEW_MODES[self.preview] if mode is None else mode
-        if mode_code == K.AMC_DETERMINISTIC and table is None:
-            mode_code = K.AMC_HOLD  # first pass of the deterministic iteration
-        out[o + K.CA_MODE] = mode_code
-        out[o + K.CA_NP] = npv
-        v = self.vehicle
-        out[o + K.CA_MGHR] = v.sprung_mass * GRAVITY * max(v.cg_to_roll_axis, 1e-6)
-        out[o + K.CA_MGHP] = v.sprung_mass * GRAVITY * max(v.cg_to_pitch_axis, 1e-6)
-        out[o + K.CA_ROLL_LIM] = self.roll_limit
-        out[o + K.CA_PITCH_LIM] = self.pitch_limit
-        out[o + K.CA_FMAX] = self.max_force
-        out[o + K.CA_NTAB] = ff.shape[0]
-        out[o + K.CA_ALPHA] = self.filter_alpha(dt)
-        if static is not None:
-            out[o + K.CA_XS0 : o + K.CA_XS0 + 4] = static[0]
-            out[o + K.CA_XT0 : o + K.CA_XT0 + 4] = static[1]
-        out[o + K.CA_K : o + K.CA_K + 68] = d["K1"].ravel()
-        out[o + K.CA_KW : o + K.CA_KW + 24] = d["K3"].ravel()
+        if mode_code == AMC_DETERMINISTIC and table is None:
+            mode_code = AMC_HOLD  # first pass of the deterministic iteration
+        mghr, mghp = self._mgh()
         F = d["F"]
         ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
-        out[o + K.CA_FSUM : o + K.CA_FSUM + 32] = F.sum(axis=0).ravel()
-        out[o + K.CA_FRATE : o + K.CA_FRATE + 32] = np.einsum("s,sij->ij", ahead, F).ravel()
-        out[o + K.CA_TAB : o + K.CA_TAB + ff.size] = ff.ravel()
-        out[o + K.CA_TAB + ff.size :] = clip
-        return out
+        zeros = np.zeros(N_CORNERS)
+        block = LC.AMC_PARAMS.pack({
+            "mode": mode_code, "np": npv, "mghr": mghr, "mghp": mghp,
+            "roll_lim": self.roll_limit, "pitch_lim": self.pitch_limit, "fmax": self.max_force,
+            "ntab": ff.shape[0], "alpha": self.filter_alpha(dt),
+            "xs0": zeros if static is None else static[0],
+            "xt0": zeros if static is None else static[1],
+            "k": d["K1"].ravel(), "kw": d["K3"].ravel(), "fsum": F.sum(axis=0).ravel(),
+            "frate": np.einsum("s,sij->ij", ahead, F).ravel(),
+        })
+        return np.concatenate([block, ff.ravel(), self._rate_clip_gains(d)])
 
     @staticmethod
     def _rate_clip_gains(d) -> np.ndarray:
@@ -311,10 +319,10 @@ class AMC:
         npv = d["np"]
         ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
         blocks = []
-        for c in (6, 7):
+        for c in (Z_THETA, Z_PHI):
             f = F[:, :, c].T  # (4, np + 1)
-            c0 = np.zeros((4, npv + 2))
-            c1 = np.zeros((4, npv + 2))
+            c0 = np.zeros((N_CORNERS, npv + 2))
+            c1 = np.zeros((N_CORNERS, npv + 2))
             c0[:, 1:] = np.cumsum(f, axis=1)
             c1[:, 1:] = np.cumsum(f * ahead, axis=1)
             blocks += [c0.ravel(), c1.ravel()]
@@ -327,38 +335,41 @@ class AMC:
                 np.ascontiguousarray(d["F"][d["np"]]), d["np"])
 
     def feedforward_table(self, table, dt: float) -> np.ndarray:
-        """Per-sample preview feed-forward for known future disturbances, shape (n, 6):
+        """Per-sample preview feed-forward for known future disturbances, shape (n, N_TAB):
         u_ff(k) = sum_j F_j z(k+1+j) + F_tail z(k+Np) (4 columns, samples past the end hold the
-        last row), then theta_d(k) and phi_d(k) from the table (n, 8)."""
+        last row), then theta_d(k) and phi_d(k) from the table (n, N_Z)."""
         return self.feedforward_tables([table], dt)[0]
 
     def feedforward_tables(self, tables, dt: float) -> list:
         """:meth:`feedforward_table` for a list of tables of equal length, in one parallel
         compiled call."""
         z = np.ascontiguousarray(np.stack(tables), dtype=float)
-        u_ff = np.empty((z.shape[0], z.shape[1], 4))
-        K.amc_feedforward_batch(*self._ff_args(dt), z, u_ff)
-        return [np.column_stack([u_ff[i], z[i, :, 6], z[i, :, 7]]) for i in range(z.shape[0])]
+        u_ff = np.empty((z.shape[0], z.shape[1], N_CORNERS))
+        amc_feedforward_batch(self._ff_args(dt), z, u_ff)
+        return [np.column_stack([u_ff[i], z[i, :, Z_THETA], z[i, :, Z_PHI]])
+                for i in range(z.shape[0])]
 
     def preview_tables(self, out, n_valid, rows, *, dt: float, dec: int, road_velocity):
-        """Deterministic preview tables (len(rows), n, 8) = [road velocities, M_x, M_y, theta_d,
-        phi_d] per sample for the runs ``rows`` of a previous pass's signals ``out`` (nb, nrec,
-        N_SIG, logged every ``dec`` samples; ``n_valid`` (nb,) samples simulated), in one
-        parallel compiled call (:func:`fullcar.control.kernels.amc_preview_tables`).
+        """Deterministic preview tables (len(rows), n, N_Z) = [road velocities, M_x, M_y,
+        theta_d, phi_d] per sample for the runs ``rows`` of a previous pass's signals ``out``
+        (nb, nrec, N_SIG, logged every ``dec`` samples; ``n_valid`` (nb,) samples simulated), in
+        one parallel compiled call (:func:`.preview_kernels.amc_preview_tables`).
         ``road_velocity`` (n, 4), m/s."""
-        from ..sim import signals as S
-
-        v = self.vehicle
         rows = np.ascontiguousarray(rows, dtype=np.int64)
         road = np.ascontiguousarray(road_velocity, dtype=float)
-        Z = np.empty((rows.size, road.shape[0], K.N_Z))
-        K.amc_preview_tables(out, np.ascontiguousarray(n_valid, dtype=float), rows,
-                             S.INDEX["roll_moment"], S.INDEX["pitch_moment"], int(dec), float(dt),
-                             road, self.filter_alpha(dt),
-                             v.sprung_mass * GRAVITY * max(v.cg_to_roll_axis, 1e-6),
-                             v.sprung_mass * GRAVITY * max(v.cg_to_pitch_axis, 1e-6),
-                             self.roll_limit, self.pitch_limit, Z)
+        Z = np.empty((rows.size, road.shape[0], N_Z))
+        amc_preview_tables(out, np.ascontiguousarray(n_valid, dtype=float), rows, int(dec), road,
+                           self._attitude_params(self.filter_alpha(dt)), Z)
         return Z
+
+    def _mgh(self) -> tuple[float, float]:
+        """m g h_r and m g h_p of eq. (80), N m (heights floored at 1 um: a car without a roll
+        or pitch arm has no gravity moment to trade against)."""
+        return _mgh(self.vehicle)
+
+    def _attitude_params(self, alpha: float = 0.0) -> np.ndarray:
+        """An AMC parameter vector with what eq. (80) and the moment filter read."""
+        return _attitude_params(self.vehicle, self.roll_limit, self.pitch_limit, alpha)
 
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""
@@ -368,7 +379,7 @@ class AMC:
     def smooth(self, signal: np.ndarray, dt: float) -> np.ndarray:
         """Forward-backward (zero-lag) pass of the moment low-pass over a sampled signal."""
         y = np.array(signal, dtype=float)
-        K.lowpass_zero_lag(y, self.filter_alpha(dt))
+        lowpass_zero_lag(y, self.filter_alpha(dt))
         return y
 
     def __repr__(self) -> str:
@@ -376,16 +387,27 @@ class AMC:
                 f"weights={self.weights})")
 
 
+def _mgh(vehicle) -> tuple[float, float]:
+    w = vehicle.sprung_mass * STANDARD_GRAVITY
+    return w * max(vehicle.cg_to_roll_axis, 1e-6), w * max(vehicle.cg_to_pitch_axis, 1e-6)
+
+
+def _attitude_params(vehicle, roll_limit: float, pitch_limit: float, alpha: float):
+    cp = np.zeros(LC.CA_TAB)
+    cp[LC.CA_MGHR], cp[LC.CA_MGHP] = _mgh(vehicle)
+    cp[LC.CA_ROLL_LIM] = roll_limit
+    cp[LC.CA_PITCH_LIM] = pitch_limit
+    cp[LC.CA_ALPHA] = alpha
+    return cp
+
+
 def desired_attitude(vehicle, mx, my, roll_limit_deg=20.0, pitch_limit_deg=10.0):
     """Eq. (80) along arrays of moments (N m): (theta_d, phi_d) in rad, clipped."""
-    cp = np.zeros(K.CA_TAB + 1)
-    cp[K.CA_MGHR] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_roll_axis
-    cp[K.CA_MGHP] = vehicle.sprung_mass * GRAVITY * vehicle.cg_to_pitch_axis
-    cp[K.CA_ROLL_LIM] = math.radians(roll_limit_deg)
-    cp[K.CA_PITCH_LIM] = math.radians(pitch_limit_deg)
+    cp = _attitude_params(vehicle, math.radians(roll_limit_deg), math.radians(pitch_limit_deg),
+                          0.0)
     mx = np.ascontiguousarray(np.ravel(mx), dtype=float)
     my = np.ascontiguousarray(np.ravel(my), dtype=float)
     th = np.empty_like(mx)
     ph = np.empty_like(mx)
-    K.amc_desired_series(mx, my, cp, th, ph)
+    amc_desired_series(mx, my, cp, th, ph)
     return th, ph

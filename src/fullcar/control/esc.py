@@ -7,11 +7,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params.fields import param, validate_dataclass
-from ..params.vehicle import GRAVITY
-from . import kernels as K
+from ..layouts import control as LC
+from ..params.fields import param
+from ..params.fields import validate_dataclass
+from ..units import STANDARD_GRAVITY
+from .esc_kernels import ESC_CONSTANT
+from .esc_kernels import ESC_TV
+from .esc_kernels import ESC_VARIABLE
+from .esc_kernels import esc_reference
 
-VARIANTS = {"variable": K.ESC_VARIABLE, "constant": K.ESC_CONSTANT, "tv": K.ESC_TV}
+VARIANTS = {"variable": ESC_VARIABLE, "constant": ESC_CONSTANT, "tv": ESC_TV}
 """ESC variants: the variable-speed law (eqs. 51-64), the constant-speed law (eqs. 65-67) and
 torque vectoring (section 3.1.3, built on the variable-speed law)."""
 
@@ -77,26 +82,21 @@ class ESC:
     def params(self) -> np.ndarray:
         """The packed parameter block (layout ``CE_*``), shape (N_CE,)."""
         v, g = self.vehicle, self.gains
-        cp = np.zeros(K.N_CE)
-        cp[K.CE_VARIANT] = VARIANTS[self.variant]
-        cp[K.CE_RHO_YAW], cp[K.CE_RHO_S], cp[K.CE_K] = g.rho_yaw, g.rho_s, g.k_esc
-        cp[K.CE_SPLIT] = g.split
-        cp[K.CE_MAX_BRAKE], cp[K.CE_MAX_DRIVE] = g.max_brake_torque, g.max_drive_torque
-        cp[K.CE_V_FADE], cp[K.CE_V_OFF] = g.fade_speed, g.off_speed
-        cp[K.CE_MU_LIMIT] = g.friction_limit
-        cp[K.CE_CALPHA] = v.cornering_stiffness_front
-        cp[K.CE_MT] = v.total_mass
-        mus, xi, yi = v.unsprung_masses, v.corner_x, v.corner_y
         xg = v.composite_cg_x
-        jzt = v.yaw_inertia + float((mus * (xi**2 + yi**2)).sum())
-        cp[K.CE_JZ] = jzt - v.total_mass * xg**2  # parallel-axis shift to the composite c.g.
-        cp[K.CE_A], cp[K.CE_B] = v.half_track_right, v.half_track_left
-        cp[K.CE_C], cp[K.CE_D] = v.cg_to_front_axle - xg, v.cg_to_rear_axle + xg
-        cp[K.CE_XG] = xg
-        cp[K.CE_JW], cp[K.CE_R0] = v.wheel_inertia, v.tire_radius
-        cp[K.CE_MU], cp[K.CE_G] = v.friction, GRAVITY
-        cp[K.CE_XT0 : K.CE_XT0 + 4] = v.static_tire_deflection
-        return cp
+        values = {
+            "variant": VARIANTS[self.variant], "rho_yaw": g.rho_yaw, "rho_s": g.rho_s,
+            "k": g.k_esc, "split": g.split, "max_brake": g.max_brake_torque,
+            "max_drive": g.max_drive_torque, "v_fade": g.fade_speed, "v_off": g.off_speed,
+            "mu_limit": g.friction_limit, "calpha": v.cornering_stiffness_front,
+            "mt": v.total_mass,
+            # parallel-axis shift of the total yaw inertia to the composite c.g.
+            "jz": v.yaw_inertia_total - v.total_mass * xg**2,
+            "a": v.half_track_right, "b": v.half_track_left,
+            "c": v.cg_to_front_axle - xg, "d": v.cg_to_rear_axle + xg,
+            "jw": v.wheel_inertia, "r0": v.tire_radius, "mu": v.friction, "g": STANDARD_GRAVITY,
+            "xt0": v.static_tire_deflection, "xg": xg,
+        }
+        return LC.ESC_PARAMS.pack(values)
 
     def __repr__(self) -> str:
         return f"ESC(variant={self.variant!r}, {self.gains})"
@@ -107,5 +107,5 @@ def reference_yaw_rate(vehicle, res) -> np.ndarray:
     speed and steer of any run, passive ones included."""
     cp = ESC(vehicle).params()
     u = np.maximum(res["u"], 0.5)
-    return np.array([K.esc_reference(float(ui), float(di), cp)
+    return np.array([esc_reference(float(ui), float(di), cp)
                      for ui, di in zip(u, res["steer"], strict=True)])

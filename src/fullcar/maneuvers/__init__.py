@@ -1,23 +1,22 @@
 """Maneuvers: time tables of steer, wheel torque, road height and friction, plus initial
 conditions. Factories take edge units in their names (``speed_kph``, ``steer_deg``)."""
 
-from .core import (
-    CSV_COLUMNS,
-    Maneuver,
-    ManeuverError,
-    from_csv,
-    from_table,
-    lane_change,
-    ramp_steer,
-    road_bump,
-    s_turn,
-    sine_steer,
-    split_friction,
-    steady_curve,
-    step_steer,
-    straight,
-)
-from .library import NAMES, get
+from .core import CSV_COLUMNS
+from .core import Maneuver
+from .core import ManeuverError
+from .core import from_csv
+from .core import from_table
+from .core import lane_change
+from .core import ramp_steer
+from .core import road_bump
+from .core import s_turn
+from .core import sine_steer
+from .core import split_friction
+from .core import steady_curve
+from .core import step_steer
+from .core import straight
+from .library import NAMES
+from .library import get
 
 __all__ = [
     "CSV_COLUMNS",

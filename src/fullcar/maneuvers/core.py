@@ -1,7 +1,7 @@
 """Maneuvers as data: a time table of inputs plus initial conditions.
 
 A :class:`Maneuver` holds a strictly increasing time vector (s) and a table of inputs with the
-columns of :data:`fullcar.models.layout.INPUT_NAMES` (SI: steer in rad, torques in N m, road
+columns of :data:`fullcar.layouts.plant.INPUTS` (SI: steer in rad, torques in N m, road
 heights in m, friction multipliers, disturbance moments in N m). The runner interpolates the
 table linearly at every integration stage. Factories take edge units in their argument names
 (``speed_kph``, ``steer_deg``).
@@ -11,23 +11,29 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
+from dataclasses import field
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from ..models.layout import (
-    CORNERS,
-    IN_MU,
-    IN_MX,
-    IN_ROAD,
-    IN_STEER,
-    IN_TORQUE,
-    INPUT_NAMES,
-    N_INPUT,
-)
+from ..layouts.core import CORNERS
+from ..layouts.plant import FL
+from ..layouts.plant import FR
+from ..layouts.plant import IN_MU
+from ..layouts.plant import IN_MX
+from ..layouts.plant import IN_ROAD
+from ..layouts.plant import IN_STEER
+from ..layouts.plant import IN_TORQUE
+from ..layouts.plant import INPUT_NAMES
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_INPUT
+from ..layouts.plant import RL
+from ..layouts.plant import RR
+from ..units import kph_to_mps
+from ..units import mps_to_kph
 
-KPH = 1.0 / 3.6
 MAX_STEER = math.radians(45.0)
 
 
@@ -61,7 +67,7 @@ class Maneuver:
         _check_positive("duration", self.duration, "s")
         if not (math.isfinite(self.speed) and 0.0 <= self.speed <= 100.0):
             raise ManeuverError(
-                f"maneuver '{self.name}': speed = {self.speed * 3.6:g} km/h is out of range; "
+                f"maneuver '{self.name}': speed = {mps_to_kph(self.speed):g} km/h is out of range; "
                 "allowed [0, 360] km/h"
             )
         for nm, val, unit in (("lateral_velocity", self.lateral_velocity, "m/s"),
@@ -89,7 +95,7 @@ class Maneuver:
                 f"maneuver '{self.name}': steer {math.degrees(np.abs(steer).max()):g} deg exceeds "
                 "the allowed range [-45, 45] deg (road-wheel angle)"
             )
-        mu = tab[:, IN_MU : IN_MU + 4]
+        mu = tab[:, IN_MU : IN_MU + N_CORNERS]
         if (mu <= 0).any() or (mu > 3).any():
             raise ManeuverError(
                 f"maneuver '{self.name}': friction multiplier {mu.min():g}..{mu.max():g} outside "
@@ -101,7 +107,7 @@ class Maneuver:
     @property
     def speed_kph(self) -> float:
         """Initial speed, km/h."""
-        return self.speed * 3.6
+        return mps_to_kph(self.speed)
 
     def with_duration(self, duration: float) -> Maneuver:
         """Same inputs over a new duration (s); the table is held beyond its last row."""
@@ -113,7 +119,7 @@ class Maneuver:
         """Copy with new initial speed (km/h), lateral velocity (m/s) or yaw rate (rad/s)."""
         kw = {}
         if speed_kph is not None:
-            kw["speed"] = float(speed_kph) * KPH
+            kw["speed"] = kph_to_mps(float(speed_kph))
         if lateral_velocity is not None:
             kw["lateral_velocity"] = float(lateral_velocity)
         if yaw_rate is not None:
@@ -126,9 +132,9 @@ class Maneuver:
         tab = self.table.copy()
         tab[:, IN_STEER] *= -1
         tab[:, IN_MX] *= -1
+        swap = np.array([FR, FL, RR, RL])  # left <-> right
         for base in (IN_TORQUE, IN_ROAD, IN_MU):
-            tab[:, [base, base + 1, base + 2, base + 3]] = tab[:, [base + 1, base, base + 3,
-                                                                   base + 2]]
+            tab[:, base : base + N_CORNERS] = tab[:, base + swap]
         return replace(self, table=tab, lateral_velocity=-self.lateral_velocity,
                        yaw_rate=-self.yaw_rate, name=self.name + "-mirrored")
 
@@ -157,7 +163,7 @@ def _check_time(name, t):
 
 def _empty(time: np.ndarray) -> np.ndarray:
     tab = np.zeros((time.size, N_INPUT))
-    tab[:, IN_MU : IN_MU + 4] = 1.0
+    tab[:, IN_MU : IN_MU + N_CORNERS] = 1.0
     return tab
 
 
@@ -165,7 +171,7 @@ def _speed(speed_kph: float) -> float:
     if isinstance(speed_kph, bool) or not isinstance(speed_kph, (int, float)) or not math.isfinite(
             speed_kph) or speed_kph < 0:
         raise ManeuverError(f"speed_kph = {speed_kph!r} is out of range; allowed [0, 360] km/h")
-    return float(speed_kph) * KPH
+    return kph_to_mps(float(speed_kph))
 
 
 def _grid(duration: float, step: float = 0.005) -> np.ndarray:
@@ -276,10 +282,10 @@ def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0
     """Copy of ``maneuver`` on a split-friction surface: multipliers ``mu_left`` and
     ``mu_right`` for the left and right wheels."""
     tab = maneuver.table.copy()
-    tab[:, IN_MU + 0] = mu_left
-    tab[:, IN_MU + 2] = mu_left
-    tab[:, IN_MU + 1] = mu_right
-    tab[:, IN_MU + 3] = mu_right
+    tab[:, IN_MU + FL] = mu_left
+    tab[:, IN_MU + RL] = mu_left
+    tab[:, IN_MU + FR] = mu_right
+    tab[:, IN_MU + RR] = mu_right
     return replace(maneuver, table=tab, name=maneuver.name + "+split-mu")
 
 
@@ -304,7 +310,7 @@ def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
 
     def put(label, arr, col, width, scale=1.0):
         a = np.asarray(arr, dtype=float)
-        shape = (t.size,) if width == 1 else (t.size, 4)
+        shape = (t.size,) if width == 1 else (t.size, N_CORNERS)
         if a.shape != shape:
             raise ManeuverError(f"{label} must have shape {shape}, got {a.shape}")
         if not np.all(np.isfinite(a)):
@@ -312,16 +318,16 @@ def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
         if width == 1:
             tab[:, col] = a * scale
         else:
-            tab[:, col : col + 4] = a * scale
+            tab[:, col : col + N_CORNERS] = a * scale
 
     if steer_deg is not None:
         put("steer_deg", steer_deg, IN_STEER, 1, math.pi / 180)
     if torque_nm is not None:
-        put("torque_nm", torque_nm, IN_TORQUE, 4)
+        put("torque_nm", torque_nm, IN_TORQUE, N_CORNERS)
     if road_m is not None:
-        put("road_m", road_m, IN_ROAD, 4)
+        put("road_m", road_m, IN_ROAD, N_CORNERS)
     if mu is not None:
-        put("mu", mu, IN_MU, 4)
+        put("mu", mu, IN_MU, N_CORNERS)
     dur = float(t[-1]) if duration is None else duration
     return Maneuver(name, dur, _speed(speed_kph), t, tab, description=f"table maneuver '{name}'")
 

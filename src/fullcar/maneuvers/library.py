@@ -5,7 +5,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .core import Maneuver, s_turn, steady_curve, step_steer
+from .core import Maneuver
+from .core import s_turn
+from .core import steady_curve
+from .core import step_steer
 
 
 def _tire_small() -> Maneuver:

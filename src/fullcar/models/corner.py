@@ -1,64 +1,100 @@
-"""Per-corner kinematics and tire forces shared by the 14-DOF and 7-DOF horizontal models."""
+"""Per-corner kinematics, tire forces and wheel torques shared by the 14-DOF and 7-DOF horizontal
+models: each equation of a corner is written here once."""
 
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 from numba import njit
 
-from ..tires.kernels import TIRE_COMBINED, tire_forces_slope
-from .layout import (
-    A_ALPHA,
-    A_DFXW,
-    A_FACT,
-    A_FX,
-    A_FXG,
-    A_FY,
-    A_FYG,
-    A_FZ,
-    A_KAPPA,
-    A_TORQUE,
-    P_CA,
-    P_CRR,
-    P_CT,
-    P_FRICTION,
-    P_FZS,
-    P_MAXBRAKE,
-    P_MAXDRIVE,
-    P_RO,
-    P_VLOW,
-)
+from ..layouts.plant import A_ALPHA
+from ..layouts.plant import A_DFXW
+from ..layouts.plant import A_FACT
+from ..layouts.plant import A_FX
+from ..layouts.plant import A_FXG
+from ..layouts.plant import A_FY
+from ..layouts.plant import A_FYG
+from ..layouts.plant import A_FZ
+from ..layouts.plant import A_KAPPA
+from ..layouts.plant import A_TORQUE
+from ..layouts.plant import N_FRONT
+from ..params.packed import P_CA
+from ..params.packed import P_CRR
+from ..params.packed import P_CT
+from ..params.packed import P_FRICTION
+from ..params.packed import P_FZS
+from ..params.packed import P_JW
+from ..params.packed import P_MAXBRAKE
+from ..params.packed import P_MAXDRIVE
+from ..params.packed import P_RO
+from ..params.packed import P_VLOW
+from ..params.packed import P_XI
+from ..params.packed import P_YI
+from ..tires.kernels import TIRE_COMBINED
+from ..tires.kernels import tire_forces_slope
+
+CornerState = namedtuple("CornerState", ["i", "uw", "vw", "cos_steer", "sin_steer", "fz",
+                                         "radius", "omega", "mu_road"])
+"""What a corner's tire sees: corner index i, the wheel-frame velocity of the wheel centre (uw
+forward, vw left; m/s), the steer angle as its cosine and sine, the vertical load fz (N), the
+rolling radius (m), the wheel spin omega (rad/s) and the road's friction multiplier."""
 
 
 @njit(cache=True, inline="always")
-def corner_slips(u, v, r, xi, yi, cd, sd, radius, omega, vlow, need_alpha=True):
-    """Slip kinematics of a corner (eqs. 28, 29, 45).
+def loaded_radius(r0, xt):
+    """Rolling radius r_o - x_t of a tire compressed by x_t (m); r_o in the air (x_t <= 0)
+    (thesis-notes: r_i = r_o minus the tire deflection)."""
+    return r0 - (xt if xt > 0.0 else 0.0)
 
-    Corner velocity in the yaw frame (u - r y_i, v + r x_i) is rotated into the wheel frame by
-    the steer angle delta, given as cd = cos(delta), sd = sin(delta). Slip ratio (eq. 28) and
-    slip angle (eq. 29, ISO sign: alpha = delta - atan(v_i/u_i) for forward motion) use
-    max(|u_w|, v_low) as denominator, which regularises the slips at standstill
-    (docs/models.md). Returns (u_w, den, wr, kappa, alpha, phix, phiy): wheel-frame forward
-    speed and slip denominator (m/s), rolling speed r omega (m/s), slip ratio, slip angle (rad;
-    NaN unless ``need_alpha``: the combined model works with tan(alpha) = phiy) and the
-    combined-slip inputs of eq. (45).
+
+@njit(cache=True, inline="always")
+def corner_steer(i, cos_delta, sin_delta):
+    """(cos, sin) of corner i's steer angle: the front road-wheel angle delta at the front
+    corners, zero at the rear."""
+    if i < N_FRONT:
+        return cos_delta, sin_delta
+    return 1.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def corner_state(i, vel, steer, fz, radius, omega, mu_road, p):
+    """:data:`CornerState` of corner i from the planar velocity vel = (u, v, r) of the body
+    reference point (m/s, m/s, rad/s) and steer = (cos, sin) of the corner's steer angle.
+
+    The corner moves at (u - r y_i, v + r x_i) in the yaw frame (eq. 4's geometry); rotated by
+    the steer angle into the wheel frame."""
+    u, v, r = vel
+    cd, sd = steer
+    ui = u - r * p[P_YI + i]
+    vi = v + r * p[P_XI + i]
+    return CornerState(i, ui * cd + vi * sd, -ui * sd + vi * cd, cd, sd, fz, radius, omega,
+                       mu_road)
+
+
+@njit(cache=True, inline="always")
+def corner_slips(c, vlow, need_alpha):
+    """Slip kinematics of corner state c (eqs. 28, 29, 45).
+
+    Slip ratio (eq. 28) and slip angle (eq. 29, ISO sign: alpha = delta - atan(v_i/u_i) for
+    forward motion) use max(|u_w|, v_low) as denominator, which regularises the slips at
+    standstill (docs/models.md). Returns (den, wr, kappa, alpha, phix, phiy): the slip
+    denominator (m/s), rolling speed r omega (m/s), slip ratio, slip angle (rad; NaN unless
+    ``need_alpha``: the combined model works with tan(alpha) = phiy) and the combined-slip
+    inputs of eq. (45).
     """
-    ui = u - r * yi
-    vi = v + r * xi
-    uw = ui * cd + vi * sd
-    vw = -ui * sd + vi * cd
+    uw = c.uw
     den = max(abs(uw), vlow)
-    alpha = -math.atan(vw / den) if need_alpha else math.nan
-    wr = radius * omega
+    alpha = -math.atan(c.vw / den) if need_alpha else math.nan
+    wr = c.radius * c.omega
     slip_v = wr - uw
     kappa = slip_v / max(max(abs(wr), abs(uw)), vlow)
-    return uw, den, wr, kappa, alpha, slip_v / den, -vw / den
+    return den, wr, kappa, alpha, slip_v / den, -c.vw / den
 
 
 @njit(cache=True)
-def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, p, tc,
-                  want=False):
-    """Slip (:func:`corner_slips`) and tire forces of corner ``i``.
+def corner_forces(c, tire, p, tc, want=False):
+    """Slip (:func:`corner_slips`) and tire forces of corner state c.
 
     Returns (fx, fy, fxg, fyg, alpha, kappa, dfxw): wheel-frame forces, ground (yaw-frame) forces
     (eq. 4), all in N, slip angle in rad, slip ratio and, if ``want``, R dFx/domega (N s: the
@@ -66,18 +102,20 @@ def corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega, mu_road, 
     slip's derivative; 0 otherwise). Without ``want`` the combined model skips the slip angle
     (NaN), which it does not use.
     """
+    i = c.i
     vlow = p[P_VLOW]
-    uw, den, wr, kappa, alpha, phix, phiy = corner_slips(u, v, r, xi, yi, cd, sd, radius, omega,
-                                                         vlow, want or tire != TIRE_COMBINED)
-    mu = p[P_FRICTION] * mu_road
-    fx, fy, dfx = tire_forces_slope(
-        tire, fz, p[P_FZS + i], kappa, alpha, phix, phiy, mu, 0.0, p[P_CT + i], p[P_CA + i], tc,
-        want
-    )
+    den, wr, kappa, alpha, phix, phiy = corner_slips(c, vlow, want or tire != TIRE_COMBINED)
+    mu = p[P_FRICTION] * c.mu_road
+    fx, fy, dfx = tire_forces_slope(tire, c.fz, p[P_FZS + i], (kappa, alpha, phix, phiy), mu,
+                                    0.0, p[P_CT + i], p[P_CA + i], tc, want)
+    cd = c.cos_steer
+    sd = c.sin_steer
     fxg = fx * cd - fy * sd
     fyg = fx * sd + fy * cd
     dfxw = 0.0
     if want:
+        radius = c.radius
+        uw = c.uw
         if tire == TIRE_COMBINED:
             dslip = radius / den  # d(phix)/d(omega)
         else:
@@ -130,9 +168,10 @@ def wheel_torque_slope(cmd, omega, fz, radius, p):
 
 
 @njit(cache=True, inline="always")
-def store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, fact):
-    """Write corner i's loads, forces, slips, torque and active force into the aux outputs
-    (the wheel-speed slope A_DFXW is written by the caller when computed)."""
+def store_corner(aux, i, fz, forces, tau, fact):
+    """Write corner i's load, forces = (fx, fy, fxg, fyg, alpha, kappa), torque and active force
+    into the aux outputs (the wheel-speed slope A_DFXW is written where it is computed)."""
+    fx, fy, fxg, fyg, alpha, kappa = forces
     aux[A_FZ + i] = fz
     aux[A_FX + i] = fx
     aux[A_FY + i] = fy
@@ -145,25 +184,29 @@ def store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, fact):
 
 
 @njit(cache=True, inline="always")
-def load_corner(aux, i):
-    """Corner i's forces and slips as stored by :func:`store_corner`:
-    (fx, fy, fxg, fyg, alpha, kappa)."""
-    return (aux[A_FX + i], aux[A_FY + i], aux[A_FXG + i], aux[A_FYG + i], aux[A_ALPHA + i],
-            aux[A_KAPPA + i])
+def horizontal_corner(aux, reuse, full, c, tire, cmd, fact, p, tc):
+    """Everything a horizontal model needs from corner state c: its tire forces, the torque
+    applied to its wheel for the command ``cmd`` (N m) and the wheel's spin acceleration
+    J_w omega' = -F_x r + tau (eqs. 5, 21); the corner's outputs (with the active force ``fact``,
+    N) are stored in aux. Returns (fxg, fyg, omega_dot): yaw-frame forces (N) and rad/s^2.
 
-
-@njit(cache=True, inline="always")
-def rhs_corner_forces(aux, reuse, full, i, tire, u, v, r, xi, yi, cd, sd, fz, radius, omega,
-                      mu_road, p, tc):
-    """:func:`corner_forces` as a right-hand side calls it. ``reuse``: the state and maneuver
-    inputs are those of the last call and only the commands changed; the tire forces do not depend
-    on them (torques act on the wheel spin, active forces on the suspension), so the forces stored
-    in aux are returned. ``full``: also store R dFx/domega in aux (A_DFXW) for the exponential
-    wheel-spin step. Returns (fx, fy, fxg, fyg, alpha, kappa)."""
+    ``reuse``: the state and maneuver inputs are those of the last call and only the commands
+    changed; the tire forces do not depend on them (torques act on the wheel spin, active forces
+    on the suspension), so the forces stored in aux are used. ``full``: also store R dFx/domega
+    (A_DFXW) for the exponential wheel-spin step.
+    """
+    i = c.i
     if reuse:
-        return load_corner(aux, i)
-    fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(i, tire, u, v, r, xi, yi, cd, sd, fz,
-                                                         radius, omega, mu_road, p, tc, full)
-    if full:
-        aux[A_DFXW + i] = dfxw
-    return fx, fy, fxg, fyg, alpha, kappa
+        fx = aux[A_FX + i]
+        fy = aux[A_FY + i]
+        fxg = aux[A_FXG + i]
+        fyg = aux[A_FYG + i]
+        alpha = aux[A_ALPHA + i]
+        kappa = aux[A_KAPPA + i]
+    else:
+        fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(c, tire, p, tc, full)
+        if full:
+            aux[A_DFXW + i] = dfxw
+    tau = wheel_torque(cmd, c.omega, c.fz, c.radius, p)
+    store_corner(aux, i, c.fz, (fx, fy, fxg, fyg, alpha, kappa), tau, fact)
+    return fxg, fyg, (-fx * c.radius + tau) / p[P_JW]

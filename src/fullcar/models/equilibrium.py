@@ -6,33 +6,40 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import root
 
-from .layout import (
-    H_OMEGA,
-    H_U,
-    H_V,
-    H_YAW_RATE,
-    N_STAGE,
-    N_STATE_7H,
-    N_STATE_7V,
-    N_STATE_14,
-    OMEGA,
-    P_M,
-    P_MUS,
-    P_RO,
-    P_XS0,
-    P_XT0,
-    P_YI,
-    PITCH_RATE,
-    ROLL_RATE,
-    S_MU,
-    WU,
-    XS,
-    XT,
-    YAW_RATE,
-    U,
-    V,
-)
-from .layout import W as W_
+from ..layouts.plant import H_OMEGA
+from ..layouts.plant import H_U
+from ..layouts.plant import H_V
+from ..layouts.plant import H_YAW_RATE
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_STAGE
+from ..layouts.plant import N_STATE_7H
+from ..layouts.plant import N_STATE_7V
+from ..layouts.plant import N_STATE_14
+from ..layouts.plant import OMEGA
+from ..layouts.plant import PITCH_RATE
+from ..layouts.plant import ROLL_RATE
+from ..layouts.plant import S_MU
+from ..layouts.plant import WU
+from ..layouts.plant import XS
+from ..layouts.plant import XT
+from ..layouts.plant import YAW_RATE
+from ..layouts.plant import U
+from ..layouts.plant import V
+from ..layouts.plant import W as W_
+from ..params.packed import P_G
+from ..params.packed import P_M
+from ..params.packed import P_MUS
+from ..params.packed import P_RO
+from ..params.packed import P_XS0
+from ..params.packed import P_XT0
+from ..params.packed import P_YI
+from .corner import loaded_radius
+from .dispatch import MODEL_14
+from .dispatch import rhs_eval
+
+_WARP = np.array([1.0, -1.0, -1.0, 1.0])
+"""Corner weights of the suspension warp (fl - fr - rl + rr)."""
+_NC = N_CORNERS
 
 
 class EquilibriumError(RuntimeError):
@@ -41,13 +48,13 @@ class EquilibriumError(RuntimeError):
 
 def _stage_at_rest() -> np.ndarray:
     s = np.zeros(N_STAGE)
-    s[S_MU : S_MU + 4] = 1.0
+    s[S_MU : S_MU + _NC] = 1.0
     return s
 
 
 def free_rolling_omega(p: np.ndarray, u: float, v: float, r: float, radius: np.ndarray):
     """Wheel spin rates (rad/s, shape (4,)) that give zero slip ratio at zero steer."""
-    uw = u - r * p[P_YI : P_YI + 4]
+    uw = u - r * p[P_YI : P_YI + _NC]
     return uw / radius
 
 
@@ -79,33 +86,30 @@ def solve_static_equilibrium(p: np.ndarray, tire: int, tc: np.ndarray, *, tol: f
     The formulas (eqs. 85-86 with the label fix) are the starting guess; the solved values are
     checked against them in the tests.
     """
-    from ..sim.kernel import MODEL_14, rhs_eval
-
-    xs0 = p[P_XS0 : P_XS0 + 4].copy()
-    xt0 = p[P_XT0 : P_XT0 + 4].copy()
+    xs0 = p[P_XS0 : P_XS0 + _NC].copy()
+    xt0 = p[P_XT0 : P_XT0 + _NC].copy()
     s = _stage_at_rest()
     lin = np.zeros((1, 1))
-    warp_design = (xs0 + xt0) @ np.array([1.0, -1.0, -1.0, 1.0])
-    scale_body = p[P_M] * 9.81
-    mus = p[P_MUS : P_MUS + 4]
+    warp_design = (xs0 + xt0) @ _WARP
+    scale_body = p[P_M] * p[P_G]
+    mus = p[P_MUS : P_MUS + _NC]
 
     def residual(z):
+        """z = [x_s (4), x_t (4)] -> heave, roll, pitch, wheel-hop accelerations (scaled) and the
+        warp condition."""
+        zs, zt = z[:_NC], z[_NC:]
         x = np.zeros(N_STATE_14)
-        x[XS : XS + 4] = z[:4]
-        x[XT : XT + 4] = z[4:]
+        x[XS : XS + _NC] = zs
+        x[XT : XT + _NC] = zt
         dx, _ = rhs_eval(MODEL_14, tire, x, s, p, tc, lin)
-        res = np.empty(8)
-        res[0] = dx[W_] * p[P_M] / scale_body
-        res[1] = dx[ROLL_RATE]
-        res[2] = dx[PITCH_RATE]
-        res[3:7] = dx[WU : WU + 4] * mus / scale_body
-        res[7] = ((z[:4] + z[4:]) @ np.array([1.0, -1.0, -1.0, 1.0]) - warp_design) * 100.0
-        return res
+        return np.concatenate([[dx[W_] * p[P_M] / scale_body, dx[ROLL_RATE], dx[PITCH_RATE]],
+                               dx[WU : WU + _NC] * mus / scale_body,
+                               [((zs + zt) @ _WARP - warp_design) * 100.0]])
 
     sol = root(residual, np.concatenate([xs0, xt0]), method="hybr", tol=tol)
     if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-8:
         raise EquilibriumError(f"static equilibrium not found: {sol.message}")
-    xs, xt = sol.x[:4], sol.x[4:]
+    xs, xt = sol.x[:_NC], sol.x[_NC:]
     if np.any(xt <= 0) or np.any(xt >= p[P_RO]):
         raise EquilibriumError(f"static tire compression {xt} m outside (0, r_o)")
     return xs, xt
@@ -119,17 +123,18 @@ def initial_state(model: str, p: np.ndarray, tire: int, tc: np.ndarray, *, speed
     if model == "14dof":
         x = np.zeros(N_STATE_14)
         xs, xt = static_equilibrium(p, tire, tc)
-        x[XS : XS + 4] = xs
-        x[XT : XT + 4] = xt
+        x[XS : XS + _NC] = xs
+        x[XT : XT + _NC] = xt
         x[U], x[V], x[YAW_RATE] = speed, lateral_velocity, yaw_rate
-        x[OMEGA : OMEGA + 4] = free_rolling_omega(p, speed, lateral_velocity, yaw_rate,
-                                                  p[P_RO] - xt)
+        x[OMEGA : OMEGA + _NC] = free_rolling_omega(
+            p, speed, lateral_velocity, yaw_rate, [loaded_radius(p[P_RO], z) for z in xt])
         return x
     if model == "7dof-h":
         x = np.zeros(N_STATE_7H)
         x[H_U], x[H_V], x[H_YAW_RATE] = speed, lateral_velocity, yaw_rate
-        x[H_OMEGA : H_OMEGA + 4] = free_rolling_omega(p, speed, lateral_velocity, yaw_rate,
-                                                      p[P_RO] - p[P_XT0 : P_XT0 + 4])
+        x[H_OMEGA : H_OMEGA + _NC] = free_rolling_omega(
+            p, speed, lateral_velocity, yaw_rate,
+            [loaded_radius(p[P_RO], z) for z in p[P_XT0 : P_XT0 + _NC]])
         return x
     if model == "7dof-v":
         return np.zeros(N_STATE_7V)

@@ -29,53 +29,61 @@ import math
 import numpy as np
 from numba import njit
 
-from .corner import rhs_corner_forces, store_corner, wheel_torque
-from .layout import (
-    A_AX,
-    A_AY,
-    A_MX,
-    A_MY,
-    A_STEER,
-    OMEGA,
-    P_BS,
-    P_DRAG,
-    P_G,
-    P_HP,
-    P_HR,
-    P_JW,
-    P_JX,
-    P_JY,
-    P_JZT,
-    P_KS,
-    P_KT,
-    P_M,
-    P_MT,
-    P_MUS,
-    P_RO,
-    P_SX,
-    P_SY,
-    P_XI,
-    P_YI,
-    PITCH,
-    PITCH_RATE,
-    POS_X,
-    POS_Y,
-    ROLL,
-    ROLL_RATE,
-    S_FACT,
-    S_MU,
-    S_ROADV,
-    S_STEER,
-    S_TORQUE,
-    WU,
-    XS,
-    XT,
-    YAW,
-    YAW_RATE,
-    U,
-    V,
-    W,
-)
+from ..layouts.plant import FL
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import OMEGA
+from ..layouts.plant import PITCH
+from ..layouts.plant import PITCH_RATE
+from ..layouts.plant import POS_X
+from ..layouts.plant import POS_Y
+from ..layouts.plant import ROLL
+from ..layouts.plant import ROLL_RATE
+from ..layouts.plant import S_FACT
+from ..layouts.plant import S_MU
+from ..layouts.plant import S_ROADV
+from ..layouts.plant import S_STEER
+from ..layouts.plant import S_TORQUE
+from ..layouts.plant import WU
+from ..layouts.plant import XS
+from ..layouts.plant import XT
+from ..layouts.plant import YAW
+from ..layouts.plant import YAW_RATE
+from ..layouts.plant import U
+from ..layouts.plant import V
+from ..layouts.plant import W
+from ..params.packed import P_BS
+from ..params.packed import P_DRAG
+from ..params.packed import P_G
+from ..params.packed import P_HP
+from ..params.packed import P_HR
+from ..params.packed import P_JW
+from ..params.packed import P_JX
+from ..params.packed import P_JY
+from ..params.packed import P_JZT
+from ..params.packed import P_KS
+from ..params.packed import P_KT
+from ..params.packed import P_M
+from ..params.packed import P_MT
+from ..params.packed import P_MUS
+from ..params.packed import P_RO
+from ..params.packed import P_XI
+from ..params.packed import P_YI
+from .corner import corner_state
+from .corner import corner_steer
+from .corner import horizontal_corner
+from .corner import loaded_radius
+from .planar import global_velocity
+from .planar import planar_forcing
+from .planar import planar_solve
+from .planar import store_planar
+
+
+@njit(cache=True, inline="always")
+def sprung_cg_velocity(u, v, pr, qr, cph, cth, p):
+    """Planar velocity of the sprung c.g. (m/s): the reference point's (u, v) plus its swing on
+    the pitch and roll pendulums, (u + h_p cos(theta) q, v - h_r cos(phi) p); pr, qr the roll and
+    pitch rates (rad/s), cph, cth the cosines of roll and pitch."""
+    return u + p[P_HP] * cth * qr, v - p[P_HR] * cph * pr
 
 
 @njit(cache=True)
@@ -110,27 +118,22 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     cdel = math.cos(delta)
     sdel = math.sin(delta)
 
+    vel = (u, v, r)
     sum_fxg = 0.0
     sum_fyg = 0.0
     mz = 0.0
     sum_fs = 0.0
     q_roll = 0.0
     q_pitch = 0.0
-    for i in range(4):
+    for i in range(N_CORNERS):
         xi = p[P_XI + i]
         yi = p[P_YI + i]
         xt = x[XT + i]
-        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0
-        radius = p[P_RO] - (xt if xt > 0.0 else 0.0)
-        cd_i = cdel if i < 2 else 1.0
-        sd_i = sdel if i < 2 else 0.0
-        om = x[OMEGA + i]
-        fx, fy, fxg, fyg, alpha, kappa = rhs_corner_forces(
-            aux, reuse, full, i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i],
-            p, tc
-        )
-        tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
-        dx[OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (21)
+        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0  # eq. (30)
+        c = corner_state(i, vel, corner_steer(i, cdel, sdel), fz, loaded_radius(p[P_RO], xt),
+                         x[OMEGA + i], s[S_MU + i], p)
+        fxg, fyg, dx[OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire, s[S_TORQUE + i],
+                                                    s[S_FACT + i], p, tc)
         sum_fxg += fxg
         sum_fyg += fyg
         mz += xi * fyg - yi * fxg  # eq. (19)
@@ -146,32 +149,21 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
         sum_fs += fs
         q_roll += fs * arm_r
         q_pitch += fs * arm_p
-        store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, s[S_FACT + i])
 
     drag = -p[P_DRAG] * u * abs(u)
-    mus_tot = p[P_MT] - m
-    sx = p[P_SX]
-    sy = p[P_SY]
-    vx_cg = u + hp * cth * qr
-    vy_cg = v - hr * cph * pr
+    vx_cg, vy_cg = sprung_cg_velocity(u, v, pr, qr, cph, cth, p)
     # right-hand sides of the five coupled equations (x, y, yaw, roll, pitch)
-    rx = sum_fxg + drag + m * hp * sth * qr * qr + m * r * vy_cg + mus_tot * r * v + r * r * sx
-    ry = sum_fyg - m * hr * sph * pr * pr - m * r * vx_cg - mus_tot * r * u + r * r * sy
-    rz = mz - sx * r * u - sy * r * v
+    rx, ry, rz = planar_forcing((sum_fxg + drag, sum_fyg, mz), vel, m, (vx_cg, vy_cg),
+                                (m * hp * sth * qr * qr, m * hr * sph * pr * pr), p)
     rphi = q_roll + m * hr * cph * (hr * sph * pr * pr + r * vx_cg)
     rth = q_pitch + m * hp * cth * (hp * sth * qr * qr + r * vy_cg)
-    # block elimination of the symmetric mass matrix E (eq. 81)
+    # block elimination of the symmetric mass matrix E (eq. 81): roll and pitch first
     cr_ = m * hr * cph
     cp_ = m * hp * cth
     jphi = p[P_JX] + cr_ * hr * cph
     jth = p[P_JY] + cp_ * hp * cth
-    a11 = p[P_MT] - cp_ * cp_ / jth
-    a22 = p[P_MT] - cr_ * cr_ / jphi
-    bx = rx - cp_ * rth / jth
-    by = ry + cr_ * rphi / jphi
-    r_dot = (rz + sy * bx / a11 - sx * by / a22) / (p[P_JZT] - sy * sy / a11 - sx * sx / a22)
-    u_dot = (bx + sy * r_dot) / a11
-    v_dot = (by - sx * r_dot) / a22
+    u_dot, v_dot, r_dot = planar_solve(rx - cp_ * rth / jth, ry + cr_ * rphi / jphi, rz,
+                                       p[P_MT] - cp_ * cp_ / jth, p[P_MT] - cr_ * cr_ / jphi, p)
     p_dot = (rphi + cr_ * v_dot) / jphi
     q_dot = (rth - cp_ * u_dot) / jth
 
@@ -184,21 +176,8 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     dx[ROLL] = pr
     dx[PITCH] = qr
     dx[YAW] = r
-    cps = math.cos(x[YAW])
-    sps = math.sin(x[YAW])
-    dx[POS_X] = u * cps - v * sps
-    dx[POS_Y] = u * sps + v * cps
-
-    aux[A_AX] = u_dot - r * v
-    aux[A_AY] = v_dot + r * u
-    # disturbance moments of eq. (71): the sprung mass's centripetal force m u r at the roll
-    # centre and its longitudinal inertia force at the pitch centre. The centripetal estimate
-    # (rather than the measured lateral acceleration, which also carries the body's reaction to
-    # its own tilting) keeps the AMC's eq. (80) free of a fast feedback loop; in a steady turn
-    # both are the same.
-    aux[A_MX] = hr * m * r * u
-    aux[A_MY] = -hp * m * aux[A_AX]
-    aux[A_STEER] = delta
+    dx[POS_X], dx[POS_Y] = global_velocity(u, v, x[YAW])
+    store_planar(aux, u_dot, v_dot, vel, delta, p)
 
 
 @njit(cache=True)
@@ -209,21 +188,19 @@ def energy14(x, p):
     unsprung masses and wheels, plus spring, tire and gravity potential. The sprung c.g. height is
     recovered from the front-left corner chain: z_cg = -x_t - x_s - dz(phi, theta).
     """
+    ph = x[ROLL]
+    th = x[PITCH]
+    vx, vy = sprung_cg_velocity(x[U], x[V], x[ROLL_RATE], x[PITCH_RATE], math.cos(ph),
+                                math.cos(th), p)
     m = p[P_M]
     g = p[P_G]
-    hr = p[P_HR]
-    hp = p[P_HP]
     u = x[U]
     v = x[V]
     r = x[YAW_RATE]
-    ph = x[ROLL]
-    th = x[PITCH]
-    vx = u + hp * math.cos(th) * x[PITCH_RATE]
-    vy = v - hr * math.cos(ph) * x[ROLL_RATE]
     e = 0.5 * m * (vx * vx + vy * vy + x[W] * x[W])
     e += 0.5 * (p[P_JX] * x[ROLL_RATE] ** 2 + p[P_JY] * x[PITCH_RATE] ** 2)
     jz_s = p[P_JZT]
-    for i in range(4):
+    for i in range(N_CORNERS):
         xi = p[P_XI + i]
         yi = p[P_YI + i]
         mu_ = p[P_MUS + i]
@@ -236,8 +213,9 @@ def energy14(x, p):
             e += 0.5 * p[P_KT + i] * xt * xt
         e += mu_ * g * (-xt)
     e += 0.5 * jz_s * r * r
-    dz = p[P_YI] * math.sin(ph) - hr * math.cos(ph) - p[P_XI] * math.sin(th) - hp * math.cos(th)
-    z_cg = -x[XT] - x[XS] - dz
+    dz = (p[P_YI + FL] * math.sin(ph) - p[P_HR] * math.cos(ph) - p[P_XI + FL] * math.sin(th)
+          - p[P_HP] * math.cos(th))
+    z_cg = -x[XT + FL] - x[XS + FL] - dz
     e += m * g * z_cg
     return e
 

@@ -14,95 +14,66 @@ import math
 
 from numba import njit
 
-from .corner import rhs_corner_forces, store_corner, wheel_torque
-from .layout import (
-    A_AX,
-    A_AY,
-    A_MX,
-    A_MY,
-    A_STEER,
-    H_OMEGA,
-    H_U,
-    H_V,
-    H_X,
-    H_Y,
-    H_YAW,
-    H_YAW_RATE,
-    P_DRAG,
-    P_FZS,
-    P_HP,
-    P_HR,
-    P_JW,
-    P_JZT,
-    P_M,
-    P_MT,
-    P_RO,
-    P_SX,
-    P_SY,
-    P_XI,
-    P_XT0,
-    P_YI,
-    S_MU,
-    S_STEER,
-    S_TORQUE,
-)
+from ..layouts.plant import H_OMEGA
+from ..layouts.plant import H_U
+from ..layouts.plant import H_V
+from ..layouts.plant import H_X
+from ..layouts.plant import H_Y
+from ..layouts.plant import H_YAW
+from ..layouts.plant import H_YAW_RATE
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import S_MU
+from ..layouts.plant import S_STEER
+from ..layouts.plant import S_TORQUE
+from ..params.packed import P_DRAG
+from ..params.packed import P_FZS
+from ..params.packed import P_MT
+from ..params.packed import P_RO
+from ..params.packed import P_XI
+from ..params.packed import P_XT0
+from ..params.packed import P_YI
+from .corner import corner_state
+from .corner import corner_steer
+from .corner import horizontal_corner
+from .corner import loaded_radius
+from .planar import global_velocity
+from .planar import planar_forcing
+from .planar import planar_solve
+from .planar import store_planar
 
 
 @njit(cache=True)
 def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     """Time derivative of the 7-DOF horizontal state, shape (10,) (layout ``H_*``).
 
-    Eqs. (1)-(5) with eq. (4) for ground forces; inputs as for :func:`rhs14` (steer, torques,
-    friction). Writes dx and aux in place; ``reuse`` and ``full`` as for :func:`rhs14`.
+    Eqs. (1)-(5) with eq. (4) for ground forces; inputs as for :func:`~.full14.rhs14` (steer,
+    torques, friction). Writes dx and aux in place; ``reuse`` and ``full`` as for ``rhs14``.
+    The planar equations are those of the 14-DOF model with no roll/pitch pendulum.
     """
     u = x[H_U]
     v = x[H_V]
     r = x[H_YAW_RATE]
+    vel = (u, v, r)
     delta = s[S_STEER]
     cdel = math.cos(delta)
     sdel = math.sin(delta)
     sum_fxg = 0.0
     sum_fyg = 0.0
     mz = 0.0
-    for i in range(4):
-        xi = p[P_XI + i]
-        yi = p[P_YI + i]
-        fz = p[P_FZS + i]
-        radius = p[P_RO] - p[P_XT0 + i]
-        om = x[H_OMEGA + i]
-        cd_i = cdel if i < 2 else 1.0
-        sd_i = sdel if i < 2 else 0.0
-        fx, fy, fxg, fyg, alpha, kappa = rhs_corner_forces(
-            aux, reuse, full, i, tire, u, v, r, xi, yi, cd_i, sd_i, fz, radius, om, s[S_MU + i],
-            p, tc
-        )
-        tau = wheel_torque(s[S_TORQUE + i], om, fz, radius, p)
-        dx[H_OMEGA + i] = (-fx * radius + tau) / p[P_JW]  # eq. (5)
+    for i in range(N_CORNERS):
+        c = corner_state(i, vel, corner_steer(i, cdel, sdel), p[P_FZS + i],
+                         loaded_radius(p[P_RO], p[P_XT0 + i]), x[H_OMEGA + i], s[S_MU + i], p)
+        fxg, fyg, dx[H_OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire,
+                                                      s[S_TORQUE + i], 0.0, p, tc)
         sum_fxg += fxg
         sum_fyg += fyg
-        mz += xi * fyg - yi * fxg  # eq. (3)
-        store_corner(aux, i, fz, fx, fy, fxg, fyg, alpha, kappa, tau, 0.0)
-    mt = p[P_MT]
-    sx = p[P_SX]
-    sy = p[P_SY]
+        mz += p[P_XI + i] * fyg - p[P_YI + i] * fxg  # eq. (3)
     drag = -p[P_DRAG] * u * abs(u)
-    rx = sum_fxg + drag + mt * r * v + r * r * sx
-    ry = sum_fyg - mt * r * u + r * r * sy
-    rz = mz - sx * r * u - sy * r * v
-    r_dot = (rz + sy * rx / mt - sx * ry / mt) / (p[P_JZT] - (sy * sy + sx * sx) / mt)
-    u_dot = (rx + sy * r_dot) / mt
-    v_dot = (ry - sx * r_dot) / mt
+    rx, ry, rz = planar_forcing((sum_fxg + drag, sum_fyg, mz), vel, 0.0, (u, v), (0.0, 0.0), p)
+    u_dot, v_dot, r_dot = planar_solve(rx, ry, rz, p[P_MT], p[P_MT], p)
     dx[H_U] = u_dot
     dx[H_V] = v_dot
     dx[H_YAW_RATE] = r_dot
     dx[H_YAW] = r
-    c = math.cos(x[H_YAW])
-    sn = math.sin(x[H_YAW])
-    dx[H_X] = u * c - v * sn
-    dx[H_Y] = u * sn + v * c
-    m = p[P_M]
-    aux[A_AX] = u_dot - r * v
-    aux[A_AY] = v_dot + r * u
-    aux[A_MX] = p[P_HR] * m * r * u
-    aux[A_MY] = -p[P_HP] * m * aux[A_AX]
-    aux[A_STEER] = delta
+    dx[H_X], dx[H_Y] = global_velocity(u, v, x[H_YAW])
+    store_planar(aux, u_dot, v_dot, vel, delta, p)

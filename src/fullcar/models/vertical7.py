@@ -14,31 +14,34 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..layouts.plant import A_AX
+from ..layouts.plant import A_AY
+from ..layouts.plant import A_MX
+from ..layouts.plant import A_MY
+from ..layouts.plant import A_STEER
+from ..layouts.plant import L_PITCH
+from ..layouts.plant import L_PITCH_RATE
+from ..layouts.plant import L_ROLL
+from ..layouts.plant import L_ROLL_RATE
+from ..layouts.plant import L_ZC_DOT
+from ..layouts.plant import L_ZS
+from ..layouts.plant import L_ZT
+from ..layouts.plant import L_ZU_DOT
+from ..layouts.plant import LIN_B
+from ..layouts.plant import LIN_D
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_DIST
+from ..layouts.plant import N_STATE_7V
+from ..layouts.plant import S_FACT
+from ..layouts.plant import S_MX
+from ..layouts.plant import S_MY
+from ..layouts.plant import S_ROADV
+from ..layouts.plant import W_MX
+from ..layouts.plant import W_MY
+from ..layouts.plant import W_ROADV
+from ..params.packed import P_FZS
+from ..params.packed import P_KT
 from .corner import store_corner
-from .layout import (
-    A_AX,
-    A_AY,
-    A_MX,
-    A_MY,
-    A_STEER,
-    L_PITCH,
-    L_PITCH_RATE,
-    L_ROLL,
-    L_ROLL_RATE,
-    L_ZC_DOT,
-    L_ZS,
-    L_ZT,
-    L_ZU_DOT,
-    N_STATE_7V,
-    P_FZS,
-    P_KT,
-    S_FACT,
-    S_MX,
-    S_MY,
-    S_ROADV,
-)
-
-N_W = 6  # disturbance inputs
 
 
 def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -55,18 +58,18 @@ def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     xi, yi = vehicle.corner_x, vehicle.corner_y
     n = N_STATE_7V
     A = np.zeros((n, n))
-    B = np.zeros((n, 4))
-    D = np.zeros((n, N_W))
+    B = np.zeros((n, N_CORNERS))
+    D = np.zeros((n, N_DIST))
     # z_s' = z_u' - z_c' - y_i phi' + x_i theta'
-    zs_dot = np.zeros((4, n))
-    for i in range(4):
+    zs_dot = np.zeros((N_CORNERS, n))
+    for i in range(N_CORNERS):
         zs_dot[i, L_ZU_DOT + i] = 1.0
         zs_dot[i, L_ZC_DOT] = -1.0
         zs_dot[i, L_ROLL_RATE] = -yi[i]
         zs_dot[i, L_PITCH_RATE] = xi[i]
     # suspension force rows f_i = k z_s + b z_s' (+ u_i)
-    f = np.zeros((4, n))
-    for i in range(4):
+    f = np.zeros((N_CORNERS, n))
+    for i in range(N_CORNERS):
         f[i] = bd[i] * zs_dot[i]
         f[i, L_ZS + i] += k[i]
     # heave (eq. 6), pitch (eq. 8: pitch moment of f_i is -x_i f_i), roll (eq. 7: +y_i f_i)
@@ -76,14 +79,14 @@ def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     B[L_PITCH_RATE] = -xi / jy
     A[L_ROLL_RATE] = (yi[:, None] * f).sum(axis=0) / jx
     B[L_ROLL_RATE] = yi / jx
-    D[L_ROLL_RATE, 4] = 1.0 / jx
-    D[L_PITCH_RATE, 5] = 1.0 / jy
+    D[L_ROLL_RATE, W_MX] = 1.0 / jx
+    D[L_PITCH_RATE, W_MY] = 1.0 / jy
     A[L_PITCH, L_PITCH_RATE] = 1.0
     A[L_ROLL, L_ROLL_RATE] = 1.0
-    for i in range(4):
+    for i in range(N_CORNERS):
         A[L_ZS + i] = zs_dot[i]
         A[L_ZT + i, L_ZU_DOT + i] = -1.0
-        D[L_ZT + i, i] = 1.0
+        D[L_ZT + i, W_ROADV + i] = 1.0
         # wheel (eq. 9): m_u z_u'' = k_t z_t - f_i
         A[L_ZU_DOT + i] = -f[i] / mu[i]
         A[L_ZU_DOT + i, L_ZT + i] += kt[i] / mu[i]
@@ -92,7 +95,7 @@ def linear_matrices(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def pack_linear(vehicle) -> np.ndarray:
-    """[A | B | D] as one (17, 27) array for the compiled right-hand side."""
+    """[A | B | D] as one (17, 27) array for the compiled right-hand side (columns ``LIN_*``)."""
     A, B, D = linear_matrices(vehicle)
     return np.ascontiguousarray(np.hstack([A, B, D]))
 
@@ -100,26 +103,24 @@ def pack_linear(vehicle) -> np.ndarray:
 @njit(cache=True)
 def rhs7v(x, s, p, lin, dx, aux):
     """x' = A x + B u + D w (eq. 68). u = active forces s[S_FACT:], w = road velocities and
-    the roll/pitch disturbance moments. Writes dx (17,) and aux in place; tire loads are
-    F_zg,static + k_t z_t."""
+    the roll/pitch disturbance moments; lin = [A | B | D] (columns ``LIN_*``). Writes dx (17,)
+    and aux in place; tire loads are F_zg,static + k_t z_t."""
     n = N_STATE_7V
     for i in range(n):
         acc = 0.0
         for j in range(n):
             acc += lin[i, j] * x[j]
-        for j in range(4):
-            acc += lin[i, n + j] * s[S_FACT + j]
-        for j in range(4):
-            acc += lin[i, n + 4 + j] * s[S_ROADV + j]
-        acc += lin[i, n + 8] * s[S_MX] + lin[i, n + 9] * s[S_MY]
+        for j in range(N_CORNERS):
+            acc += lin[i, LIN_B + j] * s[S_FACT + j]
+        for j in range(N_CORNERS):
+            acc += lin[i, LIN_D + W_ROADV + j] * s[S_ROADV + j]
+        acc += lin[i, LIN_D + W_MX] * s[S_MX] + lin[i, LIN_D + W_MY] * s[S_MY]
         dx[i] = acc
-    for i in range(4):
+    for i in range(N_CORNERS):
         fz = p[P_FZS + i] + p[P_KT + i] * x[L_ZT + i]
-        store_corner(aux, i, fz, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s[S_FACT + i])
-    aux[A_AX] = 0.0
+        store_corner(aux, i, fz, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0, s[S_FACT + i])
+    aux[A_AX] = 0.0  # no planar motion in this model
     aux[A_AY] = 0.0
     aux[A_MX] = s[S_MX]
     aux[A_MY] = s[S_MY]
     aux[A_STEER] = 0.0
-
-

@@ -1,16 +1,16 @@
 """Vehicle parameters: frozen dataclasses with unit/doc/bounds metadata and TOML presets."""
 
-from .fields import ParameterError, describe, param
-from .vehicle import (
-    CORNERS,
-    GRAVITY,
-    PRESETS,
-    THESIS_WHEEL_NUMBER,
-    Vehicle,
-    load_vehicle,
-    vehicle,
-    vehicle_from_dict,
-)
+from ..layouts.core import CORNERS
+from .fields import ParameterError
+from .fields import describe
+from .fields import param
+from .vehicles import GRAVITY
+from .vehicles import PRESETS
+from .vehicles import THESIS_WHEEL_NUMBER
+from .vehicles import Vehicle
+from .vehicles import load_vehicle
+from .vehicles import vehicle
+from .vehicles import vehicle_from_dict
 
 __all__ = [
     "CORNERS",

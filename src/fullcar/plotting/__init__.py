@@ -1,15 +1,17 @@
-"""Figures. The only fullcar module that imports matplotlib (Agg backend, files only)."""
+"""Figures. The only fullcar module that imports matplotlib.
+
+Figures written to files are plain :class:`matplotlib.figure.Figure` objects, which render
+without any backend or display, so fullcar never changes the process's matplotlib backend;
+:func:`plot_signals` (``SimResult.plot``) uses pyplot and the user's backend.
+"""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure
 
 _DEG_SIGNALS = ("roll", "pitch", "yaw", "beta", "steer", "alpha", "roll_ref", "pitch_ref")
 _DEGS_SIGNALS = ("yaw_rate", "roll_rate", "pitch_rate", "yaw_rate_ref")
@@ -27,34 +29,62 @@ def _display(name: str, values: np.ndarray, unit: str):
     return values, unit
 
 
+def _column(fig, n: int):
+    """n axes stacked over a shared time axis."""
+    return list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+
+
+def _names(names) -> list[str]:
+    if names is None:
+        return ["speed", "yaw_rate", "beta", "ay", "roll", "steer"]
+    if isinstance(names, str):
+        return [names]
+    return list(names)
+
+
 def plot_signals(res, names=None, *, ax=None, label=None):
-    """Plot signals of a :class:`fullcar.SimResult` over time; one axis per name unless ``ax``
-    is given. Returns the figure."""
-    names = list(names or ["speed", "yaw_rate", "beta", "ay", "roll", "steer"])
-    units = res.units
+    """Plot signals of a :class:`fullcar.SimResult` over time with pyplot (the user's
+    backend); one axis per name unless ``ax`` is given. Returns the figure."""
+    import matplotlib.pyplot as plt
+
+    names = _names(names)
     if ax is not None:
-        fig = ax.figure
-        axes = [ax] * len(names)
-    else:
-        fig, axs = plt.subplots(len(names), 1, figsize=(8, 1.9 * len(names)), sharex=True,
-                                squeeze=False)
-        axes = list(axs[:, 0])
+        _draw_signals(res, names, [ax] * len(names), label)
+        return ax.figure
+    fig = plt.figure(figsize=(8, 1.9 * len(names)))
+    _draw_signals(res, names, _column(fig, len(names)), label)
+    fig.tight_layout()
+    return fig
+
+
+def save_signals(res, names, path, *, title: str = "") -> Path:
+    """The figure of :func:`plot_signals`, written to ``path`` without pyplot."""
+    names = _names(names)
+    fig = Figure(figsize=(8, 1.9 * len(names)))
+    _draw_signals(res, names, _column(fig, len(names)), None)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    return Path(path)
+
+
+def _draw_signals(res, names, axes, label):
+    units = res.units
     for a, n in zip(axes, names, strict=True):
         y, unit = _display(n, res[n], units[n])
         a.plot(res.time, y, label=label or n)
         a.set_ylabel(f"{n} [{unit}]")
         a.grid(True, alpha=0.3)
     axes[-1].set_xlabel("time [s]")
-    fig.tight_layout()
-    return fig
 
 
 def compare(results: dict, names, *, title: str = "", refs: dict | None = None, path=None):
     """One axis per signal name, one line per labelled result; ``refs`` maps a signal name to a
     reference signal name drawn dashed (e.g. yaw_rate -> yaw_rate_ref). Saves to ``path``."""
-    fig, axs = plt.subplots(len(names), 1, figsize=(8, 2.4 * len(names)), sharex=True,
-                            squeeze=False)
-    for a, n in zip(axs[:, 0], names, strict=True):
+    fig = Figure(figsize=(8, 2.4 * len(names)))
+    axs = _column(fig, len(names))
+    for a, n in zip(axs, names, strict=True):
         for lab, r in results.items():
             if n not in r:
                 continue
@@ -66,13 +96,12 @@ def compare(results: dict, names, *, title: str = "", refs: dict | None = None, 
         a.set_ylabel(f"{n} [{unit}]")
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7, loc="best")
-    axs[-1, 0].set_xlabel("time [s]")
+    axs[-1].set_xlabel("time [s]")
     if title:
         fig.suptitle(title)
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=110)
-        plt.close(fig)
     return fig
 
 
@@ -80,7 +109,8 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
     """Thesis Figs. 9 and 10 (linear vs Pacejka, Fx over slip ratio and Fy over slip angle at
     Fz = 2,000 and 8,000 N) and a combined-slip force envelope. Returns the written paths."""
     from ..params import vehicle as get_vehicle
-    from ..tires import LinearTire, Pacejka89
+    from ..tires import LinearTire
+    from ..tires import Pacejka89
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -97,7 +127,6 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
         if p.exists() and not overwrite:
             raise FileExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
         fig.savefig(p, dpi=110)
-        plt.close(fig)
         paths.append(p)
 
     curves = (
@@ -109,7 +138,8 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
          "Fig. 10: lateral force, linear vs Pacejka '89"),
     )
     for name, x_plot, slip, f_pac, f_lin, xlabel, ylabel, title in curves:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig = Figure(figsize=(7, 4.5))
+        ax = fig.subplots()
         for fz in loads:
             (l1,) = ax.plot(x_plot, f_pac(fz, slip), label=f"Pacejka, Fz = {fz:,.0f} N")
             ax.plot(x_plot, f_lin(fz, slip), "--", color=l1.get_color(),
@@ -122,7 +152,8 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
         ax.legend()
         save(fig, name)
 
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))
+    ax = fig.subplots()
     fz = fzs
     for a_deg in (1, 2, 4, 8, 12):
         fx, fy = pac.forces(fz, kappa, math.radians(a_deg))
@@ -143,7 +174,8 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
 def plot_stability_map(smap, path, *, title: str = ""):
     """Phase portrait of a :class:`fullcar.analysis.StabilityMap`: decimated trajectories in the
     (lateral velocity, yaw rate) plane and the initial points, o stable and x unstable."""
-    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    fig = Figure(figsize=(6.5, 5.5))
+    ax = fig.subplots()
     R, V = np.meshgrid(smap.yaw_rates, smap.lateral_velocities, indexing="ij")
     flat_ok = smap.stable.ravel()
     for (v, r), ok in zip(smap.trajectories, flat_ok, strict=True):
@@ -163,13 +195,13 @@ def plot_stability_map(smap, path, *, title: str = ""):
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def bar_metrics(values: dict, path, *, title: str, ylabel: str):
     """A labelled bar chart of one metric per configuration."""
-    fig, ax = plt.subplots(figsize=(6, 3.6))
+    fig = Figure(figsize=(6, 3.6))
+    ax = fig.subplots()
     names = list(values)
     ax.bar(names, [values[n] for n in names], color="tab:blue")
     for i, n in enumerate(names):
@@ -179,5 +211,4 @@ def bar_metrics(values: dict, path, *, title: str, ylabel: str):
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

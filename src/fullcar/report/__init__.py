@@ -8,7 +8,8 @@ import time
 import traceback
 from pathlib import Path
 
-from .experiments import EXPERIMENTS, Outcome
+from .experiments import EXPERIMENTS
+from .experiments import Outcome
 from .html import write_index
 
 

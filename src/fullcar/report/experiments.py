@@ -4,18 +4,25 @@ plain verdict against the thesis's claim. ``quick=True`` shortens them for the t
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
 from pathlib import Path
 
 import numpy as np
 
 from .. import maneuvers as M
-from ..analysis import StabilityCriterion, integrate, lr_difference, rms, stability_map, value_at
+from ..analysis import StabilityCriterion
+from ..analysis import integrate
+from ..analysis import lr_difference
+from ..analysis import rms
+from ..analysis import stability_map
+from ..analysis import value_at
 from ..control.esc import reference_yaw_rate
-from ..params import PRESETS, vehicle
+from ..params import PRESETS
+from ..params import vehicle
 from ..sim.runner import simulate
+from ..units import mps_to_kph
 
-KPH = 3.6
 DEG = 180.0 / math.pi
 
 
@@ -146,9 +153,9 @@ def exp_esc(out: Path, quick: bool) -> Outcome:
              (24, ["torque_cmd_rr"]), (25, ["tire_defl_fl", "tire_defl_fr"])]
     _figures(out, o, "esc", runs, plots, "S-turn at 50 km/h",
              refs={"yaw_rate": "yaw_rate_ref", "yaw": "yaw_ref_angle"})
-    i5 = lambda r: value_at(r, "speed", 5.0) * KPH  # noqa: E731
+    i5 = lambda r: mps_to_kph(value_at(r, "speed", 5.0))  # noqa: E731
     met = {
-        "speed_final_kph": {k: float(r["speed"][-1] * KPH) for k, r in runs.items()},
+        "speed_final_kph": {k: float(mps_to_kph(r["speed"][-1])) for k, r in runs.items()},
         "speed_at_5s_kph": {k: i5(r) for k, r in runs.items()},
         "yaw_rate_rms_error_deg_s": {k: rms(r["yaw_rate"] - refs[k]) * DEG
                                      for k, r in runs.items()},
@@ -286,7 +293,8 @@ def exp_integrated(out: Path, quick: bool) -> Outcome:
 
 
 def exp_stability(out: Path, quick: bool, grid=(41, 41), progress=None) -> Outcome:
-    from ..plotting import bar_metrics, plot_stability_map
+    from ..plotting import bar_metrics
+    from ..plotting import plot_stability_map
 
     o = Outcome("stability", "4.5 Stability maps at 50 km/h (Figs. 43-46)",
                 "ESC+AMC has the largest stable region; ESC slightly larger than passive; AMC "

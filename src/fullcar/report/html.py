@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import html
 import platform
-from datetime import UTC, datetime
+from datetime import UTC
+from datetime import datetime
+
+from .._version import __version__
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -24,8 +27,6 @@ def _cls(verdict: str) -> str:
 
 
 def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
-    from .. import __version__
-
     e = html.escape
     rows = []
     for o in outcomes:

@@ -6,10 +6,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..control.kernels import N_COUT
-from ..models.layout import N_AUX, N_STAGE
-from . import kernel as KN
-from . import signals as S
+from ..layouts.control import N_COUT
+from ..layouts.plant import N_STAGE
+from ..layouts.signals import N_SIG
+from ..models.dispatch import rhs_eval
+from .inputs import stage_inputs
+from .record import fill_row
 
 METHODS = {
     "rk4": "classic fixed-step Runge-Kutta 4 in the compiled loop (eqs. 83-84)",
@@ -26,11 +28,10 @@ def solve_ivp_run(model, tire, x0, p, tc, lin, maneuver, dt, nout, method, rtol=
     cout = np.zeros(N_COUT)
     s = np.zeros(N_STAGE)
     tt, tab = maneuver.time, maneuver.table
-    hint = [0]
 
     def f(t, x):
-        hint[0] = KN._stage_inputs(t, tt, tab, 0, cout, s)
-        dx, _ = KN.rhs_eval(model, tire, np.ascontiguousarray(x), s, p, tc, lin)
+        stage_inputs(t, tt, tab, 0, cout, s)
+        dx, _ = rhs_eval(model, tire, np.ascontiguousarray(x), s, p, tc, lin)
         return dx
 
     t_eval = np.arange(nout) * dt
@@ -46,12 +47,11 @@ def solve_ivp_run(model, tire, x0, p, tc, lin, maneuver, dt, nout, method, rtol=
         xs[sel] = sol.y.T
         x = solve_ivp(f, (a, b), x, method=method, rtol=rtol, atol=atol).y[:, -1] \
             if not sel.any() or t_eval[sel][-1] != b else sol.y[:, -1]
-    out = np.empty((nout, S.N_SIG))
-    aux = np.zeros(N_AUX)
-    row = np.empty(S.N_SIG)
+    out = np.empty((nout, N_SIG))
+    row = np.empty(N_SIG)
     for k in range(nout):
-        KN._stage_inputs(t_eval[k], tt, tab, 0, cout, s)
-        dx, aux = KN.rhs_eval(model, tire, np.ascontiguousarray(xs[k]), s, p, tc, lin)
-        KN._fill_row(model, t_eval[k], xs[k], dx, aux, p, cout, row)
+        stage_inputs(t_eval[k], tt, tab, 0, cout, s)
+        _, aux = rhs_eval(model, tire, np.ascontiguousarray(xs[k]), s, p, tc, lin)
+        fill_row(model, t_eval[k], np.ascontiguousarray(xs[k]), aux, cout, row)
         out[k] = row
     return out, xs

@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
 from pathlib import Path
 
 import numpy as np
 
-from . import signals as S
+from ..layouts import signals as S
+from ..layouts.core import CORNERS
 
 
 @dataclass(frozen=True)
 class Event:
     """Something that stopped a run: ``kind`` (nan, roll_limit, pitch_limit, wheel_liftoff),
-    ``time`` (s) and ``values`` (what was exceeded, SI)."""
+    ``time`` (s) and ``values`` (what was exceeded, SI: ``angle`` in rad for the roll and pitch
+    limits, ``state`` or ``corner`` by name)."""
 
     time: float
     kind: str
@@ -78,7 +81,7 @@ class SimResult:
 
     def corners(self, name: str) -> np.ndarray:
         """A per-corner signal as an (n, 4) array in fl, fr, rl, rr order."""
-        return np.column_stack([self[f"{name}_{c}"] for c in S.CORNERS])
+        return np.column_stack([self[f"{name}_{c}"] for c in CORNERS])
 
     def to_pandas(self):
         """Signals as a pandas DataFrame indexed by time (requires pandas)."""
@@ -106,9 +109,9 @@ class SimResult:
 
     def plot(self, names=None, *, ax=None):
         """Plot signals over time (see :func:`fullcar.plotting.plot_signals`)."""
-        from ..plotting import plot_signals
-
-        return plot_signals(self, names, ax=ax)
+        if _PLOTTER is None:  # pragma: no cover - set when the fullcar package is imported
+            raise RuntimeError("no plotter installed; use fullcar.plotting.plot_signals")
+        return _PLOTTER(self, names, ax=ax)
 
     def summary(self) -> dict:
         """Small JSON-able summary: final speed, peaks, events."""
@@ -119,6 +122,17 @@ class SimResult:
                 out[f"{n}_final"] = float(a[-1])
                 out[f"{n}_peak_abs"] = float(np.nanmax(np.abs(a)))
         return out
+
+
+_PLOTTER = None
+"""The function :meth:`SimResult.plot` calls. Plotting sits above this layer, so the package
+root installs it (:func:`set_plotter`) instead of this module importing it."""
+
+
+def set_plotter(fn) -> None:
+    """Install ``fn(result, names, ax=None) -> figure`` as the plotter of :meth:`SimResult.plot`."""
+    global _PLOTTER
+    _PLOTTER = fn
 
 
 def _target(path, overwrite: bool) -> Path:

@@ -2,8 +2,8 @@
 combined slip (eqs. 43-46).
 
 These scalar numba functions are the single implementation used by the public tire classes and by
-every vehicle model. Coefficients are passed in as one float64 array laid out by the index
-constants below (``PX_*`` longitudinal, ``PY_*`` lateral); the values live in
+every vehicle model. Coefficients are passed in as one float64 array laid out by
+:mod:`fullcar.layouts.tire` (``PX_*`` longitudinal, ``PY_*`` lateral); the values live in
 ``data/pacejka89.toml``.
 
 Sign conventions (ISO 8855): positive slip ratio kappa is driving and gives positive Fx; positive
@@ -17,13 +17,28 @@ import math
 
 from numba import njit
 
-# layout of the coefficient array ------------------------------------------------------------
-PX_C, PX_A1, PX_A2, PX_A3, PX_A4, PX_A5, PX_A6, PX_A7, PX_A8 = range(9)
-PY_OFFSET = 9
-PY_C, PY_A1, PY_A2, PY_A3, PY_A4, PY_A5, PY_A6, PY_A7, PY_A8, PY_A9, PY_A10, PY_A11, PY_A12 = (
-    PY_OFFSET + i for i in range(13)
-)
-N_COEFFS = PY_OFFSET + 13
+from ..layouts.tire import PX_A1
+from ..layouts.tire import PX_A2
+from ..layouts.tire import PX_A3
+from ..layouts.tire import PX_A4
+from ..layouts.tire import PX_A5
+from ..layouts.tire import PX_A6
+from ..layouts.tire import PX_A7
+from ..layouts.tire import PX_A8
+from ..layouts.tire import PX_C
+from ..layouts.tire import PY_A1
+from ..layouts.tire import PY_A2
+from ..layouts.tire import PY_A3
+from ..layouts.tire import PY_A4
+from ..layouts.tire import PY_A5
+from ..layouts.tire import PY_A6
+from ..layouts.tire import PY_A7
+from ..layouts.tire import PY_A8
+from ..layouts.tire import PY_A9
+from ..layouts.tire import PY_A10
+from ..layouts.tire import PY_A11
+from ..layouts.tire import PY_A12
+from ..layouts.tire import PY_C
 
 PERCENT = 100.0  # slip ratio -> percent
 DEG = 180.0 / math.pi  # rad -> deg
@@ -186,16 +201,18 @@ def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
 
 
 @njit(cache=True)
-def tire_forces_slope(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber, c_t, c_a, tc,
-                      want):
+def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want):
     """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame and, if
     ``want``, dFx/d(slip) in N per unit slip (else 0): with respect to kappa for the linear and
     pure-slip models, to phix for the combined one (the wheel's stiffness against its tire, used
     by the exponential wheel-spin integration).
 
-    ``kappa`` (eq. 28) and ``alpha`` (eq. 29) feed the linear and pure-slip models, ``phix`` and
-    ``phiy`` (eq. 45) the combined model.
+    ``slips`` = (kappa, alpha, phix, phiy): the slip ratio (eq. 28) and slip angle (eq. 29, rad)
+    feed the linear and pure-slip models, the combined-slip inputs phix, phiy (eq. 45) the
+    combined model. fz, fz_static in N; mu the friction scale; camber in rad; c_t (N) and c_a
+    (N/rad) the linear tire's stiffnesses; tc the coefficient vector (layout ``PX_*``, ``PY_*``).
     """
+    kappa, alpha, phix, phiy = slips
     if code == TIRE_LINEAR:
         fx, fy = linear_forces(fz, fz_static, kappa, alpha, c_t, c_a)
         dfx = mu * fz / fz_static * c_t if (want and fz > 0.0) else 0.0
@@ -204,12 +221,3 @@ def tire_forces_slope(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber,
         fx, dfx = pacejka_fx_slope(fz, kappa, mu, tc, want)
         return fx, pacejka_fy(fz, alpha, mu, camber, tc), dfx
     return pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want)
-
-
-@njit(cache=True)
-def tire_forces(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber, c_t, c_a, tc):
-    """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame
-    (:func:`tire_forces_slope` without the slope)."""
-    fx, fy, _ = tire_forces_slope(code, fz, fz_static, kappa, alpha, phix, phiy, mu, camber,
-                                  c_t, c_a, tc, False)
-    return fx, fy

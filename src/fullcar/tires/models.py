@@ -5,17 +5,20 @@ from __future__ import annotations
 import functools
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from ..layouts.tire import COEFFS_X
+from ..layouts.tire import COEFFS_Y
+from ..layouts.tire import N_COEFFS
+from ..layouts.tire import PX_C
+from ..layouts.tire import PY_C
 from . import kernels as K
-
-_LONG_KEYS = ("C", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8")
-_LAT_KEYS = ("C", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8", "a9", "a10", "a11", "a12")
 
 
 @functools.lru_cache(maxsize=1)
@@ -36,8 +39,10 @@ def load_pacejka_coefficients(path: str | Path | None = None) -> np.ndarray:
 
 def _parse_coefficients(text: str, src: str) -> np.ndarray:
     data = tomllib.loads(text)
-    out = np.zeros(K.N_COEFFS)
-    for table, keys, off in (("longitudinal", _LONG_KEYS, 0), ("lateral", _LAT_KEYS, K.PY_OFFSET)):
+    out = np.zeros(N_COEFFS)
+    for table, layout in (("longitudinal", COEFFS_X), ("lateral", COEFFS_Y)):
+        keys = layout.names
+        off = layout.start
         t = data.get(table)
         if not isinstance(t, dict):
             raise ValueError(f"{src}: missing table [{table}]")
@@ -96,7 +101,12 @@ class Pacejka89:
     coefficients : array of shape (22,), optional
         Layout of :mod:`fullcar.tires.kernels`; default the classic 1987 set (data file).
     mu : float
-        Friction scale: the peak force D is multiplied by ``mu``, the slip stiffness kept.
+        Friction scale: the peak force D is multiplied by ``mu``, the slip stiffness kept (in a
+        simulation it multiplies the vehicle's ``friction``).
+    combined : bool
+        In a simulation (``simulate(..., tire=obj)``): the combined-slip formulas of eqs.
+        (43)-(46) (True, the model named "combined") or the pure-slip formulas applied to each
+        direction separately (False, "pacejka"). The methods below do not depend on it.
 
     All methods broadcast their array arguments. Units: fz in N, kappa as a fraction, alpha and
     camber in rad, forces in N.
@@ -104,14 +114,15 @@ class Pacejka89:
 
     coefficients: np.ndarray = field(default_factory=load_pacejka_coefficients)
     mu: float = 1.0
+    combined: bool = False
 
     def __post_init__(self) -> None:
         c = np.asarray(self.coefficients, dtype=float)
-        if c.shape != (K.N_COEFFS,):
-            raise ValueError(f"coefficients must have shape ({K.N_COEFFS},), got {c.shape}")
+        if c.shape != (N_COEFFS,):
+            raise ValueError(f"coefficients must have shape ({N_COEFFS},), got {c.shape}")
         if not (math.isfinite(self.mu) and 0 < self.mu <= 3):
             raise ValueError(f"mu = {self.mu!r} is out of range; allowed (0, 3]")
-        for name, idx in (("longitudinal C", K.PX_C), ("lateral C", K.PY_C)):
+        for name, idx in (("longitudinal C", PX_C), ("lateral C", PY_C)):
             if not (np.isfinite(c[idx]) and 0 < c[idx] < 2):
                 raise ValueError(f"Pacejka coefficient {name} = {float(c[idx])!r} is out of range; "
                                  "allowed (0, 2) (shape factor)")
@@ -120,9 +131,18 @@ class Pacejka89:
         object.__setattr__(self, "coefficients", np.ascontiguousarray(c))
 
     @classmethod
-    def from_toml(cls, path: str | Path, mu: float = 1.0) -> Pacejka89:
+    def from_toml(cls, path: str | Path, mu: float = 1.0, combined: bool = False) -> Pacejka89:
         """Tire with coefficients read from a TOML file of the shipped layout."""
-        return cls(load_pacejka_coefficients(path), mu)
+        return cls(load_pacejka_coefficients(path), mu, combined)
+
+    @property
+    def name(self) -> str:
+        """The tire model name this object simulates as: "combined" or "pacejka"."""
+        return "combined" if self.combined else "pacejka"
+
+    @property
+    def kernel_code(self) -> int:
+        return K.TIRE_COMBINED if self.combined else K.TIRE_PACEJKA
 
     def fx_pure(self, fz, kappa):
         """Pure longitudinal force Fx(fz, kappa), N."""
@@ -130,7 +150,7 @@ class Pacejka89:
         shape = np.broadcast(np.asarray(fz), np.asarray(kappa)).shape
         out = np.empty_like(fz_)
         _fx_loop(fz_, k_, self.mu, self.coefficients, out)
-        return out.reshape(shape) if shape else float(out[0])
+        return out.reshape(shape) if shape else out.item()
 
     def fy_pure(self, fz, alpha, camber=0.0):
         """Pure lateral force Fy(fz, alpha, camber), N."""
@@ -138,7 +158,7 @@ class Pacejka89:
         shape = np.broadcast(np.asarray(fz), np.asarray(alpha), np.asarray(camber)).shape
         out = np.empty_like(fz_)
         _fy_loop(fz_, a_, g_, self.mu, self.coefficients, out)
-        return out.reshape(shape) if shape else float(out[0])
+        return out.reshape(shape) if shape else out.item()
 
     def forces(self, fz, kappa, alpha, camber=0.0):
         """Combined-slip forces (Fx, Fy), N, eqs. (43)-(46), with phi_x = kappa and

@@ -17,13 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .fields import ParameterError, check_value, describe, param, validate_dataclass
-
-GRAVITY = 9.81
-"""Gravitational acceleration, m/s^2."""
-
-CORNERS = ("fl", "fr", "rl", "rr")
-"""Corner names in array order."""
+from ..units import STANDARD_GRAVITY as GRAVITY
+from .fields import ParameterError
+from .fields import check_value
+from .fields import describe
+from .fields import param
+from .fields import validate_dataclass
 
 THESIS_WHEEL_NUMBER = {"fr": 1, "fl": 2, "rl": 3, "rr": 4}
 """Thesis wheel numbering of each corner (section 2.1)."""
@@ -197,6 +196,13 @@ class Vehicle:
         """Lateral corner positions from the sprung c.g., m, shape (4,): b, -a, b, -a."""
         a, b = self.half_track_right, self.half_track_left
         return np.array([b, -a, b, -a])
+
+    @property
+    def yaw_inertia_total(self) -> float:
+        """J_z + sum m_u (x_i^2 + y_i^2): the whole vehicle's yaw inertia about the sprung c.g.
+        with the unsprung masses as points at the corners, kg m^2 (eqs. 3, 19)."""
+        mus, xi, yi = self.unsprung_masses, self.corner_x, self.corner_y
+        return self.yaw_inertia + float((mus * (xi**2 + yi**2)).sum())
 
     @property
     def springs(self) -> np.ndarray:

@@ -1,0 +1,190 @@
+"""Compiled attitude motion control (thesis section 3.2): the desired attitude of eq. (80) and the
+LQ tracking law with preview, one step per sample. Reads the measured signal row (``G_*``) and
+the stage inputs (road velocities), writes the active forces (``O_FACT``), keeps memory in ``cs``
+(``CS_AMC_*``); parameters in ``cp`` (``CA_*`` and the tails after ``CA_TAB``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..layouts.control import CA_ALPHA
+from ..layouts.control import CA_FMAX
+from ..layouts.control import CA_FRATE
+from ..layouts.control import CA_FSUM
+from ..layouts.control import CA_K
+from ..layouts.control import CA_KW
+from ..layouts.control import CA_MGHP
+from ..layouts.control import CA_MGHR
+from ..layouts.control import CA_MODE
+from ..layouts.control import CA_NP
+from ..layouts.control import CA_NTAB
+from ..layouts.control import CA_PITCH_LIM
+from ..layouts.control import CA_ROLL_LIM
+from ..layouts.control import CA_TAB
+from ..layouts.control import CA_XS0
+from ..layouts.control import CA_XT0
+from ..layouts.control import CS_AMC_INIT
+from ..layouts.control import CS_AMC_MX
+from ..layouts.control import CS_AMC_MY
+from ..layouts.control import CS_AMC_PREV
+from ..layouts.control import CS_AMC_RATE
+from ..layouts.control import N_TAB
+from ..layouts.control import N_Z
+from ..layouts.control import O_FACT
+from ..layouts.control import O_PITCH_REF
+from ..layouts.control import O_ROLL_REF
+from ..layouts.control import TB_PHI
+from ..layouts.control import TB_THETA
+from ..layouts.control import TB_UFF
+from ..layouts.control import Z_MX
+from ..layouts.control import Z_MY
+from ..layouts.control import Z_PHI
+from ..layouts.control import Z_ROADV
+from ..layouts.control import Z_THETA
+from ..layouts.plant import L_ZS
+from ..layouts.plant import L_ZT
+from ..layouts.plant import MODEL_7V
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_DIST
+from ..layouts.plant import N_STATE_7V
+from ..layouts.plant import S_ROADV
+from ..layouts.signals import G_MX
+from ..layouts.signals import G_MY
+from ..layouts.signals import MAP_SIGNAL
+from ..layouts.signals import MAP_STATE
+from ..layouts.signals import STATE_SIGNALS
+
+AMC_DETERMINISTIC = 0
+AMC_RATE = 1
+AMC_HOLD = 2
+
+
+@njit(cache=True)
+def amc_desired(mx, my, cp):
+    """Desired pitch and roll, eq. (80): asin(-M/(m g h)) with the argument clipped to [-1, 1],
+    then the angles clipped to the pitch and roll limits. Returns (theta_d, phi_d), rad."""
+    ar = -mx / cp[CA_MGHR]
+    ap = -my / cp[CA_MGHP]
+    ar = min(max(ar, -1.0), 1.0)
+    ap = min(max(ap, -1.0), 1.0)
+    phi = math.asin(ar)
+    th = math.asin(ap)
+    lim_r = cp[CA_ROLL_LIM]
+    lim_p = cp[CA_PITCH_LIM]
+    return min(max(th, -lim_p), lim_p), min(max(phi, -lim_r), lim_r)
+
+
+@njit(cache=True, inline="always")
+def _clip_count(z, rate, lim, npv):
+    """Rate-mode preview of a desired angle z + a_s rate over the window entries s = 0 .. np
+    (samples ahead a_s = s + 1, the tail entry a_np = np), clipped to +-lim: returns how many
+    leading entries stay inside (m) and the limit value the others take (rad)."""
+    if rate == 0.0:
+        return npv + 1, 0.0
+    edge = lim if rate > 0.0 else -lim
+    a_max = (edge - z) / rate  # samples ahead at which the extrapolation reaches the limit
+    if a_max >= npv:
+        return npv + 1, edge
+    if a_max < 1.0:
+        return 0, edge
+    return int(a_max), edge
+
+
+@njit(cache=True)
+def amc_rate_attitude_ff(cp, i, c, z, rate):
+    """Rate-mode preview feed-forward of actuator i from attitude channel c (0: theta_d, 1:
+    phi_d): sum_s F_s[i, Z_THETA + c] clip(z + a_s rate, -lim, lim) over the window, from the
+    cumulative gains stored after the deterministic table (O(1); docs/amc.md)."""
+    npv = int(cp[CA_NP])
+    w = npv + 2
+    base = CA_TAB + int(cp[CA_NTAB]) * N_TAB
+    lim = cp[CA_PITCH_LIM] if c == 0 else cp[CA_ROLL_LIM]
+    m, edge = _clip_count(z, rate, lim, npv)
+    o0 = base + (2 * c) * N_CORNERS * w + i * w  # C0 block of channel c, row i
+    o1 = o0 + N_CORNERS * w  # C1 block of channel c, row i
+    whole = npv + 1  # C0[i, np + 1]: the sum over the whole window
+    return z * cp[o0 + m] + rate * cp[o1 + m] + edge * (cp[o0 + whole] - cp[o0 + m])
+
+
+@njit(cache=True)
+def amc_step(k, row, s, cp, cs, cout):
+    """LQ tracking with preview (eqs. 73-76, derivation in docs/amc.md):
+    u = K1 x + K3 w + sum_j F_j z(k+1+j) + F_tail z(k+Np), clipped to the actuator limit.
+    With known future disturbances the preview sum is precomputed per sample (table); with held
+    or extrapolated ones it reduces to two 4 x 8 products, so a step costs O(4 x 17). The
+    extrapolated desired attitude (rate mode) is clipped to the roll and pitch limits, through
+    cumulative sums of the gains (O(1) per channel).
+
+    x is the 17-state of eq. (13) measured from the plant, with the static suspension and tire
+    compressions removed (eqs. 88-89); w = [road velocities, M_x, M_y] (eq. 71).
+    """
+    ntab = int(cp[CA_NTAB])
+    mode = int(cp[CA_MODE])
+    x = np.empty(N_STATE_7V)
+    for q in range(STATE_SIGNALS.shape[1]):  # the 7-DOF vertical state is measured by name
+        j = STATE_SIGNALS[MODEL_7V, q, MAP_STATE]
+        if j < 0:
+            break
+        x[j] = row[STATE_SIGNALS[MODEL_7V, q, MAP_SIGNAL]]
+    for i in range(N_CORNERS):
+        x[L_ZS + i] -= cp[CA_XS0 + i]
+        x[L_ZT + i] -= cp[CA_XT0 + i]
+    z = np.empty(N_Z)
+    for i in range(N_CORNERS):
+        z[Z_ROADV + i] = s[S_ROADV + i]
+    # measured moments through a first-order low-pass (the moment estimate): the tire forces
+    # also react to the body's own tilting, which must not feed back into eq. (80) at once
+    if cs[CS_AMC_INIT] == 0.0:
+        cs[CS_AMC_MX] = row[G_MX]
+        cs[CS_AMC_MY] = row[G_MY]
+    al = cp[CA_ALPHA]
+    cs[CS_AMC_MX] += al * (row[G_MX] - cs[CS_AMC_MX])
+    cs[CS_AMC_MY] += al * (row[G_MY] - cs[CS_AMC_MY])
+    z[Z_MX] = cs[CS_AMC_MX]
+    z[Z_MY] = cs[CS_AMC_MY]
+    th_d, ph_d = amc_desired(z[Z_MX], z[Z_MY], cp)
+    z[Z_THETA] = th_d
+    z[Z_PHI] = ph_d
+    deterministic = mode == AMC_DETERMINISTIC and ntab > 0
+    kk = k if k < ntab else ntab - 1
+    if deterministic:
+        th_d = cp[CA_TAB + kk * N_TAB + TB_THETA]
+        ph_d = cp[CA_TAB + kk * N_TAB + TB_PHI]
+        z[Z_THETA] = th_d
+        z[Z_PHI] = ph_d
+    if cs[CS_AMC_INIT] == 0.0:
+        cs[CS_AMC_INIT] = 1.0
+        for j in range(N_Z):
+            cs[CS_AMC_PREV + j] = z[j]
+    rate = np.empty(N_Z)
+    for j in range(N_Z):
+        # rate of change per sample, through the same low-pass as the moments
+        cs[CS_AMC_RATE + j] += al * (z[j] - cs[CS_AMC_PREV + j] - cs[CS_AMC_RATE + j])
+        rate[j] = cs[CS_AMC_RATE + j]
+        cs[CS_AMC_PREV + j] = z[j]
+    rate_mode = mode == AMC_RATE and not deterministic
+    for i in range(N_CORNERS):
+        acc = 0.0
+        for j in range(N_STATE_7V):
+            acc += cp[CA_K + i * N_STATE_7V + j] * x[j]
+        for j in range(N_DIST):  # z starts with w
+            acc += cp[CA_KW + i * N_DIST + j] * z[j]
+        if deterministic:
+            # exact preview sum over the window, precomputed from the known future
+            acc += cp[CA_TAB + kk * N_TAB + TB_UFF + i]
+        elif rate_mode:
+            for j in range(N_DIST):
+                acc += cp[CA_FSUM + i * N_Z + j] * z[j] + cp[CA_FRATE + i * N_Z + j] * rate[j]
+            # the extrapolated desired attitude, clipped to the limits of eq. (80)
+            acc += amc_rate_attitude_ff(cp, i, 0, z[Z_THETA], rate[Z_THETA])
+            acc += amc_rate_attitude_ff(cp, i, 1, z[Z_PHI], rate[Z_PHI])
+        else:
+            for j in range(N_Z):
+                acc += cp[CA_FSUM + i * N_Z + j] * z[j]
+        fmax = cp[CA_FMAX]
+        cout[O_FACT + i] = min(max(acc, -fmax), fmax)
+    cout[O_ROLL_REF] = ph_d
+    cout[O_PITCH_REF] = th_d

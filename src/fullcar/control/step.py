@@ -1,0 +1,24 @@
+"""The controller step the simulation loop calls once per sample (commands held in between)."""
+
+from __future__ import annotations
+
+from numba import njit
+
+from .amc_kernels import amc_step
+from .esc_kernels import esc_step
+
+CTRL_NONE = 0
+CTRL_ESC = 1
+CTRL_AMC = 2
+"""Controller codes, a bit field: ESC and AMC run side by side when both bits are set."""
+
+
+@njit(cache=True)
+def control_step(ctrl, k, dt, row, s, cp, cs, cout):
+    """Update the held controller outputs ``cout`` (``O_*``) at sample k (period dt, s) from the
+    measured signal ``row`` (``G_*``) and the stage inputs ``s`` (``S_*``); ``cp`` the packed
+    parameters, ``cs`` the memory of the run's controllers."""
+    if ctrl & CTRL_ESC:
+        esc_step(dt, row, cp, cs, cout)
+    if ctrl & CTRL_AMC:
+        amc_step(k, row, s, cp, cs, cout)

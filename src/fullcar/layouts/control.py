@@ -1,0 +1,107 @@
+"""Layouts of the controllers' vectors: their outputs (held between samples), their packed
+parameters (the ESC's block, then the AMC's), their memory and the AMC's preview vectors.
+
+The per-run controller parameter vector is ``[ESC block (CE_*) | AMC block (CA_*) | AMC
+deterministic table (n, N_TAB) | AMC rate-mode clip gains]``; the two variable-length tails start
+at ``CA_TAB`` (docs/amc.md).
+"""
+
+from __future__ import annotations
+
+from .core import Layout
+from .core import block
+from .core import corner
+from .core import scalar
+from .plant import DIST
+from .plant import N_CORNERS
+from .plant import STATE_7V
+
+COUT = Layout("controller outputs", "O_", "COUT", [
+    corner("torque", "N m", "wheel torque command (drive +, brake -)"),
+    corner("fact", "N", "active suspension force command"),
+    scalar("yaw_rate_ref", "rad/s", "ESC reference yaw rate"),
+    scalar("surface", "rad/s", "ESC sliding surface"),
+    scalar("roll_ref", "rad", "AMC desired roll"),
+    scalar("pitch_ref", "rad", "AMC desired pitch"),
+])
+COUT.export(globals())
+
+ESC_PARAMS = Layout("ESC parameters", "CE_", "CE", [
+    scalar("variant", "-", "ESC variant code (ESC_VARIABLE, ESC_CONSTANT, ESC_TV)"),
+    scalar("rho_yaw", "-", "weight of the yaw-rate error in s (eq. 47)"),
+    scalar("rho_s", "1/s", "weight of the sideslip in s (eq. 47)"),
+    scalar("k", "1/s", "reaching gain K_ESC (eq. 50)"),
+    scalar("split", "-", "torque-vectoring ratio"),
+    scalar("max_brake", "N m", "brake torque limit per wheel"),
+    scalar("max_drive", "N m", "drive torque limit per wheel"),
+    scalar("v_fade", "m/s", "full authority above this speed"),
+    scalar("v_off", "m/s", "zero torque below this speed"),
+    scalar("mu_limit", "-", "1: limit |r_d| <= mu g / u"),
+    scalar("calpha", "N/rad", "cornering stiffness per tire of eq. (48)"),
+    scalar("mt", "kg", "total mass"),
+    scalar("jz", "kg m^2", "yaw inertia of the design model about the composite c.g."),
+    scalar("a", "m", "composite c.g. to the right wheels"),
+    scalar("b", "m", "composite c.g. to the left wheels"),
+    scalar("c", "m", "composite c.g. to the front axle"),
+    scalar("d", "m", "composite c.g. to the rear axle"),
+    scalar("jw", "kg m^2", "wheel inertia"),
+    scalar("r0", "m", "unloaded tire radius"),
+    scalar("mu", "-", "friction coefficient for the optional limit"),
+    scalar("g", "m/s^2", "gravity"),
+    corner("xt0", "m", "static tire compression (radius when the plant has no tire states)"),
+    scalar("xg", "m", "composite c.g. ahead of the body reference point"),
+])
+ESC_PARAMS.export(globals())
+
+PREVIEW_Z = Layout("AMC preview vector z = [w, theta_d, phi_d]", "Z_", "Z", [
+    *DIST.fields,
+    scalar("theta", "rad", "desired pitch theta_d (eq. 80)"),
+    scalar("phi", "rad", "desired roll phi_d (eq. 80)"),
+])
+PREVIEW_Z.export(globals())
+
+AMC_PARAMS = Layout("AMC parameters (after the ESC block)", "CA_", "CA_END", [
+    scalar("mode", "-", "preview mode code (AMC_DETERMINISTIC, AMC_RATE, AMC_HOLD)"),
+    scalar("np", "-", "preview window, samples"),
+    scalar("mghr", "N m", "m g h_r of eq. (80)"),
+    scalar("mghp", "N m", "m g h_p of eq. (80)"),
+    scalar("roll_lim", "rad", "desired-roll limit"),
+    scalar("pitch_lim", "rad", "desired-pitch limit"),
+    scalar("fmax", "N", "actuator force limit"),
+    scalar("ntab", "-", "rows of the deterministic preview table"),
+    scalar("alpha", "-", "moment low-pass factor dt / (tau + dt)"),
+    corner("xs0", "m", "static suspension compression subtracted (eq. 88)"),
+    corner("xt0", "m", "static tire compression subtracted (eq. 89)"),
+    block("k", N_CORNERS * STATE_7V.size, "N/[x]", "state feedback K1, (4, 17) row-major"),
+    block("kw", N_CORNERS * DIST.size, "N/[w]", "disturbance feedback K3, (4, 6) row-major"),
+    block("fsum", N_CORNERS * PREVIEW_Z.size, "N/[z]",
+          "sum of the preview gains (hold mode: z held over the window), (4, 8)"),
+    block("frate", N_CORNERS * PREVIEW_Z.size, "N/[z]",
+          "sum of (samples ahead) x gain (rate mode: z + ahead x rate), (4, 8)"),
+], start=ESC_PARAMS.end)
+AMC_PARAMS.export(globals())
+CA_BASE = ESC_PARAMS.end
+CA_TAB = AMC_PARAMS.end
+"""Start of the AMC's variable tails: the deterministic table (N_TAB columns), then the rate-mode
+clip gains (per attitude channel C0 and C1, (4, np + 2) each)."""
+
+FF_TABLE = Layout("AMC deterministic table row", "TB_", "TAB", [
+    corner("uff", "N", "preview feed-forward per actuator"),
+    scalar("theta", "rad", "desired pitch"),
+    scalar("phi", "rad", "desired roll"),
+])
+FF_TABLE.export(globals())
+
+MEMORY = Layout("controller memory", "CS_", "CSTATE", [
+    scalar("init", "-", "ESC: 1 after the first sample"),
+    scalar("u0", "m/s", "ESC: speed at the first sample (constant-speed variant)"),
+    scalar("rref", "rad/s", "ESC: previous reference yaw rate"),
+    corner("omega", "rad/s", "ESC: previous wheel speeds"),
+    corner("omega_dot", "rad/s^2", "ESC: wheel accelerations of the previous step"),
+    scalar("amc_init", "-", "AMC: 1 after the first sample"),
+    block("amc_prev", PREVIEW_Z.size, "[z]", "AMC: previous z (rate mode)"),
+    scalar("amc_mx", "N m", "AMC: low-passed roll moment M_x"),
+    scalar("amc_my", "N m", "AMC: low-passed pitch moment M_y"),
+    block("amc_rate", PREVIEW_Z.size, "[z]/sample", "AMC: low-passed rate of change of z"),
+])
+MEMORY.export(globals())

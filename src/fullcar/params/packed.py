@@ -1,0 +1,72 @@
+"""The packed vehicle: the float64 vector of vehicle parameters the compiled models read.
+
+One table declares each entry (name, width, unit, doc) and where its value comes from (a
+:class:`~fullcar.params.vehicles.Vehicle` attribute or a formula of it); the ``P_*`` index
+constants, the names and the packing function all come from that table. ``p[P_KS + FL]`` is the
+front-left spring rate.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..layouts.core import Layout
+from ..layouts.core import corner
+from ..layouts.core import scalar
+from ..units import STANDARD_GRAVITY
+
+_FIELDS = [
+    (scalar("m", "kg", "sprung mass"), "sprung_mass"),
+    (scalar("jx", "kg m^2", "sprung-mass roll inertia"), "roll_inertia"),
+    (scalar("jy", "kg m^2", "sprung-mass pitch inertia"), "pitch_inertia"),
+    (scalar("jz", "kg m^2", "sprung-mass yaw inertia"), "yaw_inertia"),
+    (scalar("hr", "m", "c.g. height above the roll axis"), "cg_to_roll_axis"),
+    (scalar("hp", "m", "c.g. height above the pitch axis"), "cg_to_pitch_axis"),
+    (scalar("ro", "m", "unloaded tire radius"), "tire_radius"),
+    (scalar("jw", "kg m^2", "wheel spin inertia"), "wheel_inertia"),
+    (scalar("friction", "-", "friction scale"), "friction"),
+    (scalar("vlow", "m/s", "low-speed slip regularisation speed (a simulation option)"), None),
+    (scalar("g", "m/s^2", "gravity"), lambda v: STANDARD_GRAVITY),
+    (scalar("crr", "-", "rolling-resistance coefficient"), "rolling_resistance"),
+    (scalar("drag", "kg/m", "0.5 rho C_d A"), lambda v: 0.5 * v.air_density * v.drag_area),
+    (scalar("mt", "kg", "total mass"), "total_mass"),
+    (scalar("sx", "kg m", "sum m_u x_i"), lambda v: float((v.unsprung_masses * v.corner_x).sum())),
+    (scalar("sy", "kg m", "sum m_u y_i"), lambda v: float((v.unsprung_masses * v.corner_y).sum())),
+    (scalar("jzt", "kg m^2", "J_z + sum m_u (x_i^2 + y_i^2)"), "yaw_inertia_total"),
+    (scalar("maxbrake", "N m", "largest brake torque per wheel"), "max_brake_torque"),
+    (scalar("maxdrive", "N m", "largest drive torque per wheel"), "max_drive_torque"),
+    (scalar("maxfact", "N", "largest active force per corner"), "max_active_force"),
+    (corner("mus", "kg", "unsprung mass"), "unsprung_masses"),
+    (corner("xi", "m", "corner x from the sprung c.g."), "corner_x"),
+    (corner("yi", "m", "corner y from the sprung c.g."), "corner_y"),
+    (corner("ks", "N/m", "suspension stiffness"), "springs"),
+    (corner("bs", "N s/m", "suspension damping"), "dampers"),
+    (corner("kt", "N/m", "tire vertical stiffness"), "tire_stiffnesses"),
+    (corner("fzs", "N", "static tire load"), "static_wheel_loads"),
+    (corner("ct", "N", "linear longitudinal stiffness"), "longitudinal_stiffnesses"),
+    (corner("ca", "N/rad", "linear cornering stiffness"), "cornering_stiffnesses"),
+    (corner("xs0", "m", "static suspension compression"), "static_suspension_deflection"),
+    (corner("xt0", "m", "static tire compression"), "static_tire_deflection"),
+]
+
+PARAMS = Layout("packed vehicle parameters", "P_", "PARAM", [f for f, _ in _FIELDS])
+PARAMS.export(globals())
+
+_SOURCES: dict[str, str | Callable | None] = {f.name: src for f, src in _FIELDS}
+
+
+def pack_vehicle(vehicle, v_low: float = 2.0) -> np.ndarray:
+    """Pack a :class:`fullcar.Vehicle` into the float64 vector the kernels read, shape
+    (N_PARAM,). ``v_low`` (m/s) is the speed below which slip quantities use ``v_low`` as their
+    denominator (the low-speed regularisation, docs/models.md)."""
+    values = {}
+    for name, src in _SOURCES.items():
+        if src is None:
+            values[name] = v_low
+        elif callable(src):
+            values[name] = src(vehicle)
+        else:
+            values[name] = getattr(vehicle, src)
+    return PARAMS.pack(values)

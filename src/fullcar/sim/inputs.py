@@ -1,0 +1,78 @@
+"""The maneuver's inputs at any time: linear interpolation of the input table into the stage
+vector a right-hand side reads, compiled."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..layouts.control import N_COUT
+from ..layouts.control import O_FACT
+from ..layouts.control import O_TORQUE
+from ..layouts.plant import IN_MU
+from ..layouts.plant import IN_MX
+from ..layouts.plant import IN_MY
+from ..layouts.plant import IN_ROAD
+from ..layouts.plant import IN_STEER
+from ..layouts.plant import IN_TORQUE
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_STAGE
+from ..layouts.plant import S_FACT
+from ..layouts.plant import S_MU
+from ..layouts.plant import S_MX
+from ..layouts.plant import S_MY
+from ..layouts.plant import S_ROADV
+from ..layouts.plant import S_STEER
+from ..layouts.plant import S_TORQUE
+
+
+@njit(cache=True)
+def stage_inputs(t, tt, tab, hint, cout, s):
+    """Interpolate the maneuver table (times tt (nk,), s; rows tab (nk, N_INPUT)) at time t into
+    the stage vector s (N_STAGE,) and add the held controller commands cout (``O_*``).
+
+    Linear interpolation between table rows, held at the ends; the road velocity is the slope of
+    the piecewise-linear road height (the right-hand slope at a row, 0 outside the table). The
+    search starts at row ``hint``; returns the row index for the next call.
+    """
+    nk = tt.size
+    k = hint
+    while k < nk - 2 and tt[k + 1] <= t:
+        k += 1
+    while k > 0 and tt[k] > t:
+        k -= 1
+    t0 = tt[k]
+    t1 = tt[k + 1]
+    inside = t >= t0 and t < t1
+    f = (t - t0) / (t1 - t0)
+    if f < 0.0:
+        f = 0.0
+    elif f > 1.0:
+        f = 1.0
+    g = 1.0 - f
+    s[S_STEER] = g * tab[k, IN_STEER] + f * tab[k + 1, IN_STEER]
+    for i in range(N_CORNERS):
+        s[S_TORQUE + i] = (g * tab[k, IN_TORQUE + i] + f * tab[k + 1, IN_TORQUE + i]
+                           + cout[O_TORQUE + i])
+        s[S_FACT + i] = cout[O_FACT + i]
+        s[S_MU + i] = g * tab[k, IN_MU + i] + f * tab[k + 1, IN_MU + i]
+        if inside:
+            s[S_ROADV + i] = (tab[k + 1, IN_ROAD + i] - tab[k, IN_ROAD + i]) / (t1 - t0)
+        else:
+            s[S_ROADV + i] = 0.0
+    s[S_MX] = g * tab[k, IN_MX] + f * tab[k + 1, IN_MX]
+    s[S_MY] = g * tab[k, IN_MY] + f * tab[k + 1, IN_MY]
+    return k
+
+
+@njit(cache=True)
+def road_velocity_samples(tt, tab, dt, out):
+    """The road velocities the plant and the AMC see at the samples k dt (:func:`stage_inputs`)
+    into out (n, 4), m/s: the preview of a maneuver's known road."""
+    s = np.zeros(N_STAGE)
+    cout = np.zeros(N_COUT)
+    hint = 0
+    for k in range(out.shape[0]):
+        hint = stage_inputs(k * dt, tt, tab, hint, cout, s)
+        for i in range(N_CORNERS):
+            out[k, i] = s[S_ROADV + i]

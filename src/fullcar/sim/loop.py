@@ -1,0 +1,108 @@
+"""The compiled simulation loop over any plant, tire and controller: a single run is a batch of
+one (:func:`run_batch`). The loop composes the pieces below it: the maneuver inputs
+(:mod:`.inputs`), the plant's right-hand side (:mod:`fullcar.models.dispatch`), the sampled
+controllers (:mod:`fullcar.control.step`), the integration step (:mod:`.expstep`) and the record
+of each sample (:mod:`.record`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numba import prange
+
+from ..control.step import control_step
+from ..layouts.control import N_COUT
+from ..layouts.control import N_CSTATE
+from ..layouts.run import RC_CTRL
+from ..layouts.run import RC_DEC
+from ..layouts.run import RC_MODEL
+from ..layouts.run import RC_NOUT
+from ..layouts.run import RC_NSUB
+from ..layouts.run import RC_TIRE
+from ..layouts.run import SET_DT
+from ..layouts.signals import N_SIG
+from ..models.dispatch import rhs
+from .expstep import auto_substeps
+from .expstep import exp_rk4_step
+from .expstep import make_work
+from .inputs import stage_inputs
+from .record import EV_NONE
+from .record import accumulate
+from .record import fill_row
+from .record import init_record
+from .record import stop
+from .record import validity
+
+
+@njit(cache=True)
+def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
+    """Integrate one run; cfg (N_RC,) int64: model, tire, controller codes, sub-steps per sample
+    (0: :func:`~.expstep.auto_substeps`), samples nout, log decimation dec (``RC_*``);
+    settings (N_SET,): sample period dt and the validity limits (``SET_*``).
+
+    x0 (nx,) initial state, p (N_PARAM,) packed vehicle, tc tire coefficients, lin the packed
+    linear model (7-DOF vertical plant), tt (nk,) and tab (nk, N_INPUT) the maneuver, cp the
+    packed controller parameters. Every ``dec``-th sample is logged into out (nrec, N_SIG) and
+    xout (nrec, nx) (``dec`` = 0: nothing, metrics only); rec (N_RECORD,) receives the stopping
+    event and the metrics of every sample. Rows after an event stay NaN. Controller commands are
+    computed at each sample and held; the maneuver is interpolated at every stage.
+    """
+    model = cfg[RC_MODEL]
+    tire = cfg[RC_TIRE]
+    ctrl = cfg[RC_CTRL]
+    nsub = cfg[RC_NSUB]
+    nout = cfg[RC_NOUT]
+    dec = cfg[RC_DEC]
+    dt = settings[SET_DT]
+    man = (tt, tab)
+    nx = x0.size
+    x = x0.copy()
+    wk = make_work(nx)
+    k1 = wk.k[0]
+    aux = wk.aux
+    s = wk.s
+    hint = wk.hint
+    cs = np.zeros(N_CSTATE)
+    cout = np.zeros(N_COUT)
+    row = np.empty(N_SIG)
+    lift = 0
+    init_record(rec, nout)
+    out[:] = np.nan
+    for k in range(nout):
+        t = k * dt
+        hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
+        rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
+        if ctrl != 0:
+            fill_row(model, t, x, aux, cout, row)
+            control_step(ctrl, k, dt, row, s, cp, cs, cout)
+            hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
+            rhs(model, x, s, p, tire, tc, lin, k1, aux, True, True)
+        fill_row(model, t, x, aux, cout, row)
+        if dec > 0 and k % dec == 0:
+            out[k // dec] = row
+            xout[k // dec] = x
+        accumulate(k, row, rec)
+        kind, value, lift = validity(model, x, row, settings, lift, dt)
+        if kind != EV_NONE:
+            stop(rec, kind, t, value, k)
+            return
+        if k == nout - 1:
+            break
+        ns = nsub if nsub > 0 else auto_substeps(dt, x, model, p, settings)
+        h = dt / ns
+        for jsub in range(ns):
+            ts = t + jsub * h
+            if jsub > 0:
+                hint[0] = stage_inputs(ts, tt, tab, hint[0], cout, s)
+                rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
+            exp_rk4_step(model, tire, x, ts, h, man, cout, p, tc, lin, wk)
+
+
+@njit(cache=True, parallel=True)
+def run_batch(cfg, settings, X0, P, tc, lin, tt, tab, CP, OUT, XOUT, REC):
+    """:func:`run_single` for every row of X0 (nb, nx) with parameters P (nb, N_PARAM) and
+    controller parameters CP (nb, ncp), in parallel; outputs OUT (nb, nrec, N_SIG), XOUT (nb,
+    nrec, nx), REC (nb, N_RECORD). Each run is independent and deterministic, so the results do
+    not depend on the thread count."""
+    for b in prange(X0.shape[0]):
+        run_single(cfg, settings, X0[b], P[b], tc, lin, tt, tab, CP[b], OUT[b], XOUT[b], REC[b])

@@ -1,0 +1,203 @@
+"""What the loop keeps of each sample: the logged signal row (``G_*``), the per-run metrics and
+the validity checks that stop a run with an event (``RECORD`` layout)."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..layouts.control import O_PITCH_REF
+from ..layouts.control import O_ROLL_REF
+from ..layouts.control import O_SURFACE
+from ..layouts.control import O_TORQUE
+from ..layouts.control import O_YAW_RATE_REF
+from ..layouts.plant import A_ALPHA
+from ..layouts.plant import A_AX
+from ..layouts.plant import A_AY
+from ..layouts.plant import A_FACT
+from ..layouts.plant import A_FX
+from ..layouts.plant import A_FY
+from ..layouts.plant import A_FZ
+from ..layouts.plant import A_KAPPA
+from ..layouts.plant import A_MX
+from ..layouts.plant import A_MY
+from ..layouts.plant import A_STEER
+from ..layouts.plant import A_TORQUE
+from ..layouts.plant import N_CORNERS
+from ..layouts.run import E_KIND
+from ..layouts.run import E_NVALID
+from ..layouts.run import E_TIME
+from ..layouts.run import E_VALUE
+from ..layouts.run import EV_LIFTOFF
+from ..layouts.run import EV_NAN
+from ..layouts.run import EV_NONE
+from ..layouts.run import EV_PITCH
+from ..layouts.run import EV_ROLL
+from ..layouts.run import MT_COUNT
+from ..layouts.run import MT_FINAL_TIME
+from ..layouts.run import MT_FINAL_U
+from ..layouts.run import MT_FINAL_V
+from ..layouts.run import MT_FINAL_YAW_RATE
+from ..layouts.run import MT_FIRST
+from ..layouts.run import MT_MAX_AY
+from ..layouts.run import MT_MAX_BETA
+from ..layouts.run import MT_MAX_PITCH
+from ..layouts.run import MT_MAX_ROLL
+from ..layouts.run import MT_MAX_SPEED
+from ..layouts.run import MT_MAX_YAW_RATE
+from ..layouts.run import MT_MIN_SPEED
+from ..layouts.run import MT_SUM_BETA2
+from ..layouts.run import N_RECORD
+from ..layouts.run import SET_LIFTOFF_TIME
+from ..layouts.run import SET_PITCH
+from ..layouts.run import SET_ROLL
+from ..layouts.signals import G_ALPHA
+from ..layouts.signals import G_AX
+from ..layouts.signals import G_AY
+from ..layouts.signals import G_BETA
+from ..layouts.signals import G_FACT
+from ..layouts.signals import G_FX
+from ..layouts.signals import G_FY
+from ..layouts.signals import G_FZ
+from ..layouts.signals import G_KAPPA
+from ..layouts.signals import G_MX
+from ..layouts.signals import G_MY
+from ..layouts.signals import G_PITCH
+from ..layouts.signals import G_PITCH_REF
+from ..layouts.signals import G_ROLL
+from ..layouts.signals import G_ROLL_REF
+from ..layouts.signals import G_SPEED
+from ..layouts.signals import G_STEER
+from ..layouts.signals import G_SURFACE
+from ..layouts.signals import G_TIME
+from ..layouts.signals import G_TORQUE
+from ..layouts.signals import G_TORQUE_CMD
+from ..layouts.signals import G_U
+from ..layouts.signals import G_V
+from ..layouts.signals import G_YAW_RATE
+from ..layouts.signals import G_YAW_RATE_REF
+from ..layouts.signals import MAP_SIGNAL
+from ..layouts.signals import MAP_STATE
+from ..layouts.signals import N_SIG
+from ..layouts.signals import STATE_SIGNALS
+from ..models.dispatch import MODEL_14
+
+
+@njit(cache=True)
+def fill_row(model, t, x, aux, cout, row):
+    """Write the logged signals (row, N_SIG) of one sample at time t (s) from the state x of
+    ``model`` (each state is the signal of the same name, :data:`STATE_SIGNALS`), the auxiliary
+    outputs of its evaluation and the controller outputs; signals the model does not have are
+    NaN."""
+    for j in range(N_SIG):
+        row[j] = math.nan
+    row[G_TIME] = t
+    for q in range(STATE_SIGNALS.shape[1]):
+        j = STATE_SIGNALS[model, q, MAP_STATE]
+        if j < 0:
+            break
+        row[STATE_SIGNALS[model, q, MAP_SIGNAL]] = x[j]
+    u = row[G_U]
+    v = row[G_V]
+    row[G_SPEED] = math.sqrt(u * u + v * v)
+    row[G_BETA] = math.atan2(v, abs(u)) if u == u else math.nan
+    row[G_AX] = aux[A_AX]
+    row[G_AY] = aux[A_AY]
+    row[G_STEER] = aux[A_STEER]
+    row[G_MX] = aux[A_MX]
+    row[G_MY] = aux[A_MY]
+    for i in range(N_CORNERS):
+        row[G_FZ + i] = aux[A_FZ + i]
+        row[G_FX + i] = aux[A_FX + i]
+        row[G_FY + i] = aux[A_FY + i]
+        row[G_ALPHA + i] = aux[A_ALPHA + i]
+        row[G_KAPPA + i] = aux[A_KAPPA + i]
+        row[G_TORQUE + i] = aux[A_TORQUE + i]
+        row[G_TORQUE_CMD + i] = cout[O_TORQUE + i]
+        row[G_FACT + i] = aux[A_FACT + i]
+    row[G_YAW_RATE_REF] = cout[O_YAW_RATE_REF]
+    row[G_SURFACE] = cout[O_SURFACE]
+    row[G_ROLL_REF] = cout[O_ROLL_REF]
+    row[G_PITCH_REF] = cout[O_PITCH_REF]
+
+
+@njit(cache=True)
+def init_record(rec, nout):
+    """No event yet (all nout samples valid), metrics zero, the minimum speed at +inf."""
+    for c in range(N_RECORD):
+        rec[c] = 0.0
+    rec[E_KIND] = EV_NONE
+    rec[E_TIME] = math.nan
+    rec[E_VALUE] = math.nan
+    rec[E_NVALID] = nout
+    rec[MT_MIN_SPEED] = math.inf
+
+
+@njit(cache=True, inline="always")
+def _max_abs(rec, c, value):
+    a = abs(value)
+    if a > rec[c]:
+        rec[c] = a
+
+
+@njit(cache=True)
+def accumulate(k, row, rec):
+    """Running metrics of sample k from its signal row (NaN signals of a plant are skipped)."""
+    _max_abs(rec, MT_MAX_ROLL, row[G_ROLL])
+    _max_abs(rec, MT_MAX_PITCH, row[G_PITCH])
+    _max_abs(rec, MT_MAX_YAW_RATE, row[G_YAW_RATE])
+    sp = row[G_SPEED]
+    if sp > rec[MT_MAX_SPEED]:
+        rec[MT_MAX_SPEED] = sp
+    if sp < rec[MT_MIN_SPEED]:
+        rec[MT_MIN_SPEED] = sp
+    b = row[G_BETA]
+    if b == b:
+        rec[MT_SUM_BETA2] += b * b
+        _max_abs(rec, MT_MAX_BETA, b)
+    _max_abs(rec, MT_MAX_AY, row[G_AY])
+    rec[MT_COUNT] = k + 1
+    rec[MT_FINAL_U] = row[G_U]
+    rec[MT_FINAL_V] = row[G_V]
+    rec[MT_FINAL_YAW_RATE] = row[G_YAW_RATE]
+    rec[MT_FINAL_TIME] = row[G_TIME]
+
+
+@njit(cache=True)
+def validity(model, x, row, settings, lift, dt):
+    """Check one sample against the model's validity: a non-finite state, |roll| or |pitch|
+    beyond the limits (``SET_ROLL``, ``SET_PITCH``), a wheel without load for longer than
+    ``SET_LIFTOFF_TIME`` (14-DOF; ``lift`` counts the samples so far). Returns (event code,
+    value: the state index, the angle in rad or the corner index, updated lift count)."""
+    for c in range(x.size):
+        if not math.isfinite(x[c]):
+            return EV_NAN, float(c), lift
+    if abs(row[G_ROLL]) > settings[SET_ROLL]:
+        return EV_ROLL, row[G_ROLL], lift
+    if abs(row[G_PITCH]) > settings[SET_PITCH]:
+        return EV_PITCH, row[G_PITCH], lift
+    if model == MODEL_14:
+        airborne = False
+        value = 0.0
+        for i in range(N_CORNERS):
+            if row[G_FZ + i] <= 0.0:
+                airborne = True
+                value = float(i)
+        lift = lift + 1 if airborne else 0
+        if lift * dt > settings[SET_LIFTOFF_TIME]:
+            return EV_LIFTOFF, value, lift
+    return EV_NONE, 0.0, lift
+
+
+@njit(cache=True)
+def stop(rec, kind, t, value, k):
+    """Record the event that stopped the run at sample k (time t, s)."""
+    rec[E_KIND] = kind
+    rec[E_TIME] = t
+    rec[E_VALUE] = value
+    rec[E_NVALID] = k + 1
+
+
+MT_SLICE = slice(MT_FIRST, N_RECORD)
+"""The metrics part of a record."""

@@ -1,0 +1,220 @@
+"""The package's structure, read from its sources with ``ast``: imports go down the layers and
+close no cycle (at module level or inside functions), no module is over 450 lines, no function
+takes more than 12 parameters, and no packed vector is indexed with a bare number."""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "fullcar"
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
+
+LAYERS = [
+    ("_version", "units", "layouts"),
+    ("params",),
+    ("tires",),
+    ("models",),
+    ("control",),
+    ("maneuvers",),
+    ("sim",),
+    ("analysis",),
+    ("plotting",),
+    ("report",),
+    ("cli",),
+    ("fullcar",),
+]
+"""Bottom to top; a module may import its own layer and the ones below. ``fullcar`` is the
+package root (the public API), which imports every layer and is imported by none."""
+
+LAYOUT_ARRAYS = {
+    "x", "dx", "xt", "x0", "X0", "k1", "k2", "k3", "k4", "s", "p", "P", "cp", "CP", "cs",
+    "cout", "aux", "row", "out", "OUT", "xout", "XOUT", "rec", "REC", "tab", "table", "tc",
+    "settings", "cfg", "z", "Z", "lin", "ew", "sc", "t_new", "t_old", "mixed", "values",
+}
+"""Names the sources give to packed vectors (states, stage inputs, parameters, controller
+vectors, signal rows, records, tables): their last axis is a declared layout."""
+
+
+def _modules() -> dict[str, Path]:
+    mods = {}
+    for f in SRC.rglob("*.py"):
+        rel = f.relative_to(SRC.parent).with_suffix("")
+        parts = list(rel.parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mods[".".join(parts)] = f
+    return mods
+
+
+MODULES = _modules()
+
+
+def _is_package(name: str) -> bool:
+    return MODULES[name].name == "__init__.py"
+
+
+def _resolve(module: str, node: ast.ImportFrom | ast.Import) -> list[str]:
+    """Modules of the package that an import statement in ``module`` loads."""
+    if isinstance(node, ast.Import):
+        return [a.name for a in node.names if a.name.split(".")[0] == "fullcar"]
+    if node.level:
+        base = module.split(".") if _is_package(module) else module.split(".")[:-1]
+        base = base[: len(base) - (node.level - 1)]
+        target = ".".join(base + ([node.module] if node.module else []))
+    else:
+        target = node.module or ""
+    if target.split(".")[0] != "fullcar":
+        return []
+    out = []
+    for a in node.names:
+        sub = f"{target}.{a.name}"
+        out.append(sub if sub in MODULES else target)
+    return out
+
+
+def _graph() -> dict[str, set[str]]:
+    """module -> modules it imports (anywhere in the file), with the packages an import runs
+    implicitly (the parents of the target that are not the importer's own parents)."""
+    g = {}
+    for name, path in MODULES.items():
+        deps = set()
+        own = {".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 2)}
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                for t in _resolve(name, node):
+                    parts = t.split(".")
+                    for i in range(1, len(parts) + 1):
+                        anc = ".".join(parts[:i])
+                        if anc in MODULES and (anc == t or anc not in own):
+                            deps.add(anc)
+        deps.discard(name)
+        g[name] = deps
+    return g
+
+
+def _layer(module: str) -> int:
+    parts = module.split(".")
+    key = parts[1] if len(parts) > 1 else "fullcar"
+    for i, group in enumerate(LAYERS):
+        if key in group:
+            return i
+    raise AssertionError(f"module {module} is in no layer; add its package to LAYERS and the docs")
+
+
+def _upward(graph) -> list[str]:
+    return [f"{m} (layer {_layer(m)}) imports {d} (layer {_layer(d)})"
+            for m, deps in sorted(graph.items()) for d in sorted(deps) if _layer(d) > _layer(m)]
+
+
+def _cycles(graph) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    out = []
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_imports_go_down_the_layers_and_close_no_cycle():
+    g = _graph()
+    assert _upward(g) == []
+    assert _cycles(g) == []
+
+
+def test_the_checks_catch_an_upward_import_and_a_cycle():
+    """The two checks above fail on what they exist to catch: a model importing the simulation
+    loop (upward), and two modules importing each other."""
+    g = {k: set(v) for k, v in _graph().items()}
+    g["fullcar.models.full14"].add("fullcar.sim.loop")
+    assert _upward(g) == ["fullcar.models.full14 (layer 3) imports fullcar.sim.loop (layer 6)"]
+    g["fullcar.sim.loop"].add("fullcar.models.full14")
+    assert ["fullcar.models.full14", "fullcar.sim.loop"] in [c[:2] for c in _cycles(g)] or any(
+        {"fullcar.models.full14", "fullcar.sim.loop"} <= set(c) for c in _cycles(g))
+
+
+def test_no_dynamic_imports():
+    for name, path in MODULES.items():
+        text = path.read_text()
+        assert "__import__(" not in text and "import_module(" not in text, name
+
+
+def test_docs_list_the_same_layers():
+    """docs/architecture.md lists the layers in this order (one numbered line each)."""
+    lines = [ln for ln in DOCS.read_text().splitlines() if re.match(r"^\d+\. ", ln)]
+    listed = [tuple(re.findall(r"`([\w.]+)/?`", ln.split(":")[0])) for ln in lines]
+    want = [tuple("fullcar" if n == "fullcar" else n for n in group) for group in LAYERS]
+    assert listed[: len(want)] == want
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_module_size_and_parameter_counts(name):
+    path = MODULES[name]
+    text = path.read_text()
+    assert text.count("\n") <= 450, f"{name}: {text.count(chr(10))} lines"
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            a = node.args
+            n = len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) + bool(a.vararg) \
+                + bool(a.kwarg)
+            if a.args and a.args[0].arg in ("self", "cls"):
+                n -= 1
+            assert n <= 12, f"{name}.{node.name} takes {n} parameters"
+
+
+def _bare_indices(tree) -> list[str]:
+    bad = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) \
+                and node.value.id in LAYOUT_ARRAYS:
+            idx = node.slice.elts[-1] if isinstance(node.slice, ast.Tuple) else node.slice
+            for sub in ast.walk(idx):
+                if isinstance(sub, ast.Constant) and isinstance(sub.value, int) \
+                        and not isinstance(sub.value, bool):
+                    bad.append(f"line {node.lineno}: {ast.unparse(node)}")
+                    break
+    return bad
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_no_bare_index_into_a_packed_vector(name):
+    """``x[13]``, ``cout[O_TORQUE + 2]`` or ``tab[:, 4:6]`` on a packed vector is refused: the
+    index is a layout constant (plus a loop variable)."""
+    assert _bare_indices(ast.parse(MODULES[name].read_text())) == []
+
+
+def test_the_bare_index_check_catches_one():
+    tree = ast.parse("def f(x, cout, t_new):\n    a = x[13]\n    cout[O_TORQUE + 2] = 0\n"
+                     "    b = t_new[:, 4:6]\n    c = x[XT + i]\n")
+    assert len(_bare_indices(tree)) == 3
