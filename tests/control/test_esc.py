@@ -157,3 +157,30 @@ def test_custom_controller_object(oversteer):
     with pytest.raises(ValueError, match="unknown ESC variant"):
         ESC(oversteer, variant="fast")
     assert math.isfinite(r["u"][-1])
+
+
+def test_esc_radius_of_a_wheel_in_the_air_is_the_unloaded_one(oversteer):
+    """The ESC converts torques to forces with the rolling radius r_o - x_t of the measured tire
+    compression; a wheel in the air (x_t < 0) rolls on r_o, as in the plant, so its commands
+    equal those of a wheel just touching the ground (x_t = 0)."""
+    from fullcar.control.esc_kernels import esc_step
+    from fullcar.layouts import control as LC
+    from fullcar.layouts import signals as S
+
+    cp = fullcar.control.ESC(oversteer).params()
+    row = np.zeros(S.N_SIG)
+    row[S.G_U], row[S.G_YAW_RATE], row[S.G_STEER] = 20.0, 0.3, 0.02
+    row[S.G_OMEGA : S.G_OMEGA + 4] = 20.0 / 0.28
+    row[S.G_FY : S.G_FY + 4] = 2000.0
+    row[S.G_TORQUE : S.G_TORQUE + 4] = -100.0  # a driver's brake torque the ESC accounts for
+    out = []
+    for xt_rl in (0.0, -0.02):
+        r = row.copy()
+        r[S.G_TIRE : S.G_TIRE + 4] = 0.01
+        r[S.G_TIRE + 2] = xt_rl
+        cs, cout = np.zeros(LC.N_CSTATE), np.zeros(LC.N_COUT)
+        esc_step(0.005, r, cp, cs, cout)
+        esc_step(0.005, r, cp, cs, cout)
+        out.append(cout.copy())
+    assert np.abs(out[0][LC.O_TORQUE : LC.O_TORQUE + 4]).max() > 1.0
+    np.testing.assert_array_equal(out[0], out[1])

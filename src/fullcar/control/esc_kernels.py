@@ -52,6 +52,7 @@ from ..layouts.signals import G_TORQUE
 from ..layouts.signals import G_U
 from ..layouts.signals import G_V
 from ..layouts.signals import G_YAW_RATE
+from ..models.corner import loaded_radius
 
 ESC_VARIABLE = 0  # eqs. (51)-(64)
 ESC_CONSTANT = 1  # eqs. (65)-(67)
@@ -149,10 +150,10 @@ def esc_reference(u, delta, cp):
 
 @njit(cache=True, inline="always")
 def _measured_radius(row, cp, i):
-    """Rolling radius of wheel i from the measured tire compression, or from the static one on a
-    plant without tire states (NaN signal)."""
+    """Rolling radius of wheel i from the measured tire compression (r_o for a wheel in the air),
+    or from the static one on a plant without tire states (NaN signal)."""
     xt = row[G_TIRE + i]
-    return cp[CE_R0] - (xt if xt == xt else cp[CE_XT0 + i])
+    return loaded_radius(cp[CE_R0], xt if xt == xt else cp[CE_XT0 + i])
 
 
 @njit(cache=True)
