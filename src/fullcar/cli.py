@@ -205,7 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--speed-kph", type=float)
     s.add_argument("--steer-deg", type=float, help="road-wheel steer for generic maneuvers")
     s.add_argument("--model", default="14dof", choices=["14dof", "7dof-h", "7dof-v"])
-    s.add_argument("--tire", default="pacejka", choices=["linear", "pacejka", "combined"])
+    s.add_argument("--tire", default="pacejka", choices=["linear", "linear-fixed", "pacejka",
+                                                          "combined"])
     s.add_argument("--control", default=None, help="controller name (fullcar list)")
     s.add_argument("--dt", type=float, default=0.005, help="sample period, s")
     s.add_argument("--duration", type=float, help="override duration, s")

@@ -118,6 +118,10 @@ def test_rest_forces_near_zero(neutral, oversteer):
 
 
 def test_steady_curve_evens_loads(neutral):
+    """The AMC tilts the body into the curve: the load transfer its suspension carries shrinks
+    with the body's gravity moment, m_s h_r (a_y + g sin(phi)); what the links carry (the sprung
+    share at the roll-centre height and the unsprung share at the wheel centres, roll-centre
+    theory) stays."""
     m = M.get("steady-curve")
     p = fullcar.simulate(neutral, m)
     a = fullcar.simulate(neutral, m, control="amc")
@@ -127,7 +131,14 @@ def test_steady_curve_evens_loads(neutral):
     dfz_a = a["fz_fr"][k] - a["fz_fl"][k]
     dfy_p = p["fy_fr"][k] - p["fy_fl"][k]
     dfy_a = a["fy_fr"][k] - a["fy_fl"][k]
-    assert dfz_a < 0.6 * dfz_p and abs(dfy_a) < 0.6 * abs(dfy_p)
+    v = neutral
+    links = [2 / v.track * (v.sprung_mass * v.cg_to_rear_axle / v.wheelbase
+                            * v.roll_centre_heights[0] + 2 * v.unsprung_mass_front
+                            * v.wheel_centre_heights[0]) * r["ay"][k] for r in (p, a)]
+    susp = [(r["ay"][k] + v.gravity * math.sin(r["roll"][k])) for r in (p, a)]
+    # both axles have the same roll stiffness (neutral set), so the front carries half
+    assert dfz_a < dfz_p and abs(dfy_a) < abs(dfy_p)
+    assert (dfz_a - links[1]) / (dfz_p - links[0]) == pytest.approx(susp[1] / susp[0], rel=0.05)
     assert p["roll"][k] > 0 > a["roll"][k]  # tilts into the (left) curve
     assert a["roll_ref"][k] == pytest.approx(-math.radians(20.0))  # saturated at the limit
     assert np.abs(a.corners("f_act")).max() <= neutral.max_active_force + 1e-9

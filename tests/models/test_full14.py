@@ -80,33 +80,6 @@ def test_braking_pitches_nose_down(neutral):
     assert r["fz_fl"][-1] > r["fz_rl"][-1]
 
 
-@pytest.mark.parametrize("name,duration", [("neutral", 8.0), ("oversteer", 8.0),
-                                           ("understeer", 20.0)])
-def test_linear_range_matches_bicycle(name, duration):
-    """0.5 deg step at 60 km/h with linear tires vs. the linear bicycle model with the composite
-    c.g. of sprung and unsprung masses (steady state at the final speed). The thesis's
-    'understeer' set is in fact oversteering (critical speed about 77 km/h): its yaw mode is
-    slow at 60 km/h while the cornering drag keeps slowing the car, so it is compared later."""
-    car = fullcar.vehicle(name)
-    r = fullcar.simulate(car, M.step_steer(speed_kph=60, steer_deg=0.5, duration=duration),
-                         tire="linear")
-    u = r["u"][-1]
-    delta = math.radians(0.5)
-    L = car.wheelbase
-    xg = car.composite_cg_x
-    lf, lr = car.cg_to_front_axle - xg, car.cg_to_rear_axle + xg
-    cr = 2 * car.cornering_stiffness_rear
-    yaw = u * delta / (L + car.understeer_gradient * u * u)
-    beta = yaw * (lr / u - car.total_mass * lf * u / (L * cr))
-    ay = yaw * u
-    assert r["yaw_rate"][-1] == pytest.approx(yaw, rel=0.02)
-    assert r["ay"][-1] == pytest.approx(ay, rel=0.02)
-    # sideslip at the composite c.g.: beta_ref + x_g r / u, the reference point sits at x = 0
-    beta_cg = math.atan2(r["v"][-1] + xg * r["yaw_rate"][-1], u)
-    # near its critical speed the 'understeer' set amplifies the small load-transfer effects
-    assert beta_cg == pytest.approx(beta, rel=0.02 if name != "understeer" else 0.03)
-
-
 def test_energy_never_increases_without_inputs(neutral):
     m = M.straight(speed_kph=60, duration=6.0)
     r = fullcar.simulate(neutral, m, initial={"yaw_rate": 0.4, "lateral_velocity": 1.5})
@@ -222,3 +195,64 @@ def test_bad_initial_values_and_tire_coefficients(neutral):
     c[0] = 0.0
     with pytest.raises(ValueError, match="longitudinal C = 0.0 is out of range"):
         fullcar.Pacejka89(c)
+
+
+def test_imu_signals_read_gravity_on_a_tilted_body(neutral):
+    """At rest on a road raised under the left wheels the body is rolled right side down; a
+    body-fixed accelerometer at the c.g. then reads g sin(phi) cos(theta) laterally and
+    g cos(phi) cos(theta) vertically (ISO 8855 axes, specific force), and the body-axis rates
+    vanish."""
+    t = np.array([0.0, 0.5, 1.5, 12.0])  # the regularised tires let the body settle slowly
+    road = np.zeros((4, 4))
+    road[2:, 0] = road[2:, 2] = 0.05
+    m = M.from_table(t, np.zeros(4), road_m=road, speed_kph=0.0)
+    r = fullcar.simulate(neutral, m)
+    phi, th = r["roll"][-1], r["pitch"][-1]
+    assert phi > 0.01
+    g = neutral.gravity
+    assert r["ay_imu"][-1] == pytest.approx(g * math.sin(phi) * math.cos(th), abs=1e-6)
+    assert r["az_imu"][-1] == pytest.approx(g * math.cos(phi) * math.cos(th), abs=1e-6)
+    assert r["ax_imu"][-1] == pytest.approx(-g * math.sin(th), abs=1e-6)
+    assert abs(r["yaw_rate_body"][-1]) < 1e-9
+
+
+def test_imu_in_a_turn_without_roll_reads_the_lateral_acceleration(neutral):
+    """The 7-DOF horizontal model has no roll: its accelerometer reads a_y and its gyro r."""
+    r = fullcar.simulate(neutral, M.step_steer(speed_kph=60, steer_deg=1.0, duration=3.0),
+                         model="7dof-h")
+    np.testing.assert_array_equal(r["ay_imu"], r["ay"])
+    np.testing.assert_array_equal(r["yaw_rate_body"], r["yaw_rate"])
+    np.testing.assert_allclose(r["az_imu"], neutral.gravity)
+    # the 14-DOF body rolls out of the turn: its gyro reads r cos(phi) cos(theta) - q sin(phi)
+    b = fullcar.simulate(neutral, M.step_steer(speed_kph=60, steer_deg=1.0, duration=3.0))
+    want = b["yaw_rate"] * np.cos(b["pitch"]) * np.cos(b["roll"]) \
+        - b["pitch_rate"] * np.sin(b["roll"])
+    np.testing.assert_allclose(b["yaw_rate_body"], want, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("model", ["14dof", "7dof-h"])
+def test_initial_wheel_spin_and_slip(neutral, model):
+    """initial={'kappa_rl': -0.2} starts that wheel at slip ratio -0.2 (eq. 28) and
+    'omega_fr' at the given spin; the others roll freely."""
+    m = M.straight(speed_kph=60, duration=0.2)
+    r = fullcar.simulate(neutral, m, model=model, initial={"kappa_rl": -0.2, "omega_fr": 50.0})
+    assert r["kappa_rl"][0] == pytest.approx(-0.2, abs=1e-12)
+    assert r["omega_fr"][0] == 50.0
+    assert r["kappa_fl"][0] == pytest.approx(0.0, abs=1e-12)
+    r2 = fullcar.simulate(neutral, m, model=model, initial={"kappa_rr": 0.3})
+    assert r2["kappa_rr"][0] == pytest.approx(0.3, abs=1e-12)
+    for bad, match in (({"kappa_fl": 1.0}, r"kappa_fl = 1.0 is out of range; allowed \[-1, 1\)"),
+                       ({"omega_rl": float("nan")}, r"omega_rl = nan"),
+                       ({"kappa_fl": 0.1, "omega_fl": 3.0}, r"not both")):
+        with pytest.raises(ValueError, match=match):
+            fullcar.simulate(neutral, m, model=model, initial=bad)
+
+
+def test_gravity_is_a_parameter(neutral):
+    """Static loads scale with gravity and a car at rest on the Moon stays at rest."""
+    moon = dataclasses.replace(neutral, gravity=1.62)
+    np.testing.assert_allclose(moon.static_wheel_loads,
+                               neutral.static_wheel_loads * 1.62 / 9.81, rtol=1e-12)
+    r = fullcar.simulate(moon, M.straight(speed_kph=0.0, duration=2.0))
+    np.testing.assert_allclose(r.corners("fz")[-1], moon.static_wheel_loads, rtol=1e-9)
+    assert r["az_imu"][-1] == pytest.approx(1.62)

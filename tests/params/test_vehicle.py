@@ -123,7 +123,8 @@ def _base_text():
         (lambda t: t.replace("tire_radius = 0.285", "tire_radius = 0.0"),
          r"car.toml.*'tire_radius' = 0 m is out of range"),
         (lambda t: t.replace("cg_to_front_axle = 1.25", "cg_to_front_axle = 0.0").replace(
-            "cg_to_rear_axle = 1.25", "cg_to_rear_axle = 0.0"), r"car.toml.*c \+ d = 0"),
+            "cg_to_rear_axle = 1.25", "cg_to_rear_axle = 0.0"),
+         r"car.toml.*'cg_to_front_axle' = 0 m is out of range"),
         (lambda t: t.replace("friction = 1.0", "friction = true"), r"'friction' must be a number"),
         (lambda t: t.replace('name = "neutral"', "name = 3"), r"'name' must be a string"),
         (lambda t: t + "[extra]\nx = 1\n", r"unknown key 'extra'"),

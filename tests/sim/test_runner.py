@@ -92,7 +92,8 @@ def test_7dof_vertical_plant(neutral):
     "kwargs,match",
     [
         ({"model": "9dof"}, r"unknown model '9dof'; valid: 14dof, 7dof-h, 7dof-v"),
-        ({"tire": "brush"}, r"unknown tire 'brush'; valid: linear, pacejka, combined"),
+        ({"tire": "brush"},
+         r"unknown tire 'brush'; valid: linear, linear-fixed, pacejka, combined"),
         ({"control": "abs"}, r"unknown control 'abs'; valid:"),
         ({"method": "euler"}, r"unknown method 'euler'"),
         ({"dt": 0.0}, r"dt = 0.0 s is out of range"),

@@ -101,6 +101,10 @@ AUX = Layout("auxiliary outputs of a right-hand-side evaluation", "A_", "AUX", [
     corner("fxg", "N", "longitudinal force, yaw frame"),
     corner("fyg", "N", "lateral force, yaw frame"),
     corner("dfxw", "N s", "R dFx/domega of each tire (first-stage evaluations only)"),
+    scalar("sf_x", "m/s^2", "specific force (acceleration minus gravity) of the sprung c.g., yaw "
+           "frame x"),
+    scalar("sf_y", "m/s^2", "specific force of the sprung c.g., yaw frame y"),
+    scalar("sf_z", "m/s^2", "specific force of the sprung c.g., vertical (g at rest)"),
 ])
 AUX.export(globals())
 

@@ -33,6 +33,15 @@ SIGNAL_LAYOUT = Layout("logged signals", "G_", "SIG", [
     scalar("ax", "m/s^2", "longitudinal acceleration u' - r v"),
     scalar("ay", "m/s^2", "lateral acceleration v' + r u"),
     scalar("steer", "rad", "front road-wheel steer angle, positive to the left"),
+    scalar("ax_imu", "m/s^2", "specific force an accelerometer at the sprung c.g. measures, body "
+           "x axis (gravity included: a body pitched nose down at rest reads -g sin(theta))"),
+    scalar("ay_imu", "m/s^2", "specific force at the sprung c.g., body y axis (gravity included: "
+           "a body rolled right side down at rest reads +g sin(phi))"),
+    scalar("az_imu", "m/s^2", "specific force at the sprung c.g., body z axis (g at rest)"),
+    scalar("roll_rate_body", "rad/s", "body-axis roll rate p - r sin(theta)"),
+    scalar("pitch_rate_body", "rad/s", "body-axis pitch rate q cos(phi) + r cos(theta) sin(phi)"),
+    scalar("yaw_rate_body", "rad/s", "body-axis yaw rate r cos(theta) cos(phi) - q sin(phi) "
+           "(what a gyro fixed to the body measures)"),
     scalar("mx", "N m", "M_x of eq. (71): h_r m u r, the sprung mass's centripetal force at the "
            "roll centre", label="roll_moment"),
     scalar("my", "N m", "M_y of eq. (71): -h_p m a_x, the longitudinal force on the sprung "
@@ -63,6 +72,7 @@ INDEX = {n: i for i, n in enumerate(NAMES)}
 SIGNALS: list[tuple[str, str, str]] = [(n, UNITS[n], DOCS[n]) for n in NAMES]
 
 _PLANAR = ["x", "y", "u", "v", "yaw", "yaw_rate", "speed", "beta", "ax", "ay", "steer"]
+_IMU = ["ax_imu", "ay_imu", "az_imu", "roll_rate_body", "pitch_rate_body", "yaw_rate_body"]
 _VERT = ["w", "roll", "pitch", "roll_rate", "pitch_rate"]
 _CTRL = ["yaw_rate_ref", "sliding_surface", "roll_ref", "pitch_ref"]
 
@@ -89,10 +99,10 @@ STATE_SIGNALS = _state_signal_map()
 MAP_STATE, MAP_SIGNAL = 0, 1
 
 MODEL_SIGNALS = {
-    "14dof": ["time", *_PLANAR, *_VERT, "roll_moment", "pitch_moment", *_CTRL]
+    "14dof": ["time", *_PLANAR, *_VERT, *_IMU, "roll_moment", "pitch_moment", *_CTRL]
     + _corner("omega", "fz", "fx", "fy", "alpha", "kappa", "susp_defl", "tire_defl", "torque",
               "torque_cmd", "f_act", "wu"),
-    "7dof-h": ["time", *_PLANAR, "roll_moment", "pitch_moment", "yaw_rate_ref",
+    "7dof-h": ["time", *_PLANAR, *_IMU, "roll_moment", "pitch_moment", "yaw_rate_ref",
                "sliding_surface"]
     + _corner("omega", "fz", "fx", "fy", "alpha", "kappa", "torque", "torque_cmd"),
     "7dof-v": ["time", *_VERT, "roll_moment", "pitch_moment", "roll_ref", "pitch_ref"]

@@ -58,16 +58,19 @@ def corner_steer(i, cos_delta, sin_delta):
 
 
 @njit(cache=True, inline="always")
-def corner_state(i, vel, steer, fz, radius, omega, mu_road, p):
+def corner_state(i, vel, scrub, steer, fz, radius, omega, mu_road, p):
     """:data:`CornerState` of corner i from the planar velocity vel = (u, v, r) of the body
-    reference point (m/s, m/s, rad/s) and steer = (cos, sin) of the corner's steer angle.
+    reference point (m/s, m/s, rad/s), the contact patch's own velocity scrub = (du, dv) in the
+    yaw frame (m/s: the suspension kinematics, 0 for a rigid corner) and steer = (cos, sin) of
+    the corner's steer angle.
 
-    The corner moves at (u - r y_i, v + r x_i) in the yaw frame (eq. 4's geometry); rotated by
-    the steer angle into the wheel frame."""
+    The contact moves at (u - r y_i + du, v + r x_i + dv) in the yaw frame (eq. 4's geometry);
+    rotated by the steer angle into the wheel frame."""
     u, v, r = vel
+    du, dv = scrub
     cd, sd = steer
-    ui = u - r * p[P_YI + i]
-    vi = v + r * p[P_XI + i]
+    ui = u - r * p[P_YI + i] + du
+    vi = v + r * p[P_XI + i] + dv
     return CornerState(i, ui * cd + vi * sd, -ui * sd + vi * cd, cd, sd, fz, radius, omega,
                        mu_road)
 

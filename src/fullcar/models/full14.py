@@ -3,20 +3,25 @@
 Formulation (docs/models.md derives it and lists where it departs from the printed equations):
 
 * Planar motion (u, v, yaw rate r) is written in the yaw frame, i.e. the road plane rotating with
-  the heading, for the whole vehicle: sprung mass at the body reference point plus the four
-  unsprung masses at their corners (x_i, y_i). On a flat road gravity has no planar component, so
-  the m g sin(theta) terms of eqs. (14)-(15), which belong to a body-fixed frame, do not appear.
+  the heading, for the whole vehicle. On a flat road gravity has no planar component, so the
+  m g sin(theta) terms of eqs. (14)-(15), which belong to a body-fixed frame, do not appear.
 * The sprung mass rolls about an axis h_r below its c.g. and pitches about an axis h_p below it
-  (Table 4.1). Its c.g. therefore moves by (h_p sin(theta), -h_r sin(phi)) in the plane, and the
-  horizontal force transmitted to it, F_s = m a_cg, acts at the roll and pitch centres: roll
-  moment +h_r F_ys and pitch moment -h_p F_xs. These are the signs the geometry gives (left-turn
-  force rolls the body right side down; braking pitches the nose down); eqs. (7)-(8) print them
-  the other way (thesis-notes). The suspension forces act at the body corners, whose heights
-  change with roll and pitch as y_i sin(phi) - x_i sin(theta) - h_r cos(phi) - h_p cos(theta),
-  so the gravity moment m g h_r sin(phi) of eq. (79) arises from the geometry.
-* The resulting equations have a symmetric mass matrix E (eq. 81) coupling (u, v, r, p, q); it is
-  solved in closed form by block elimination. The model is energy consistent: with no inputs the
-  mechanical energy (:func:`energy14`) can only decrease.
+  (Table 4.1): its c.g. swings by (h_p sin(theta), -h_r sin(phi)) in the plane. The suspension
+  forces act at the body corners, whose heights change with roll and pitch as y_i sin(phi) -
+  x_i sin(theta) - h_r cos(phi) - h_p cos(theta), so the gravity moment m g h_r sin(phi) of
+  eq. (79) arises from the geometry.
+* Link forces (the thesis's F_dz,i, never defined there): each axle is located laterally at its
+  roll centre and rolls as a rigid unit in the lateral plane (the roll-centre model), so its
+  contact patches move laterally by h_rc phi_a and its wheel centres by -(r_w - h_rc) phi_a with
+  the axle roll phi_a; the contact patches move longitudinally by lambda_i x_s,i - h_pc
+  sin(theta) with the suspension compression (the pitch centre: anti-dive / anti-squat), and the
+  wheel centres swing with the body's pitch about the pitch centre. The tire forces do work
+  through these motions: that work is the vertical link force on each wheel. With it the whole
+  vehicle obeys its momentum balances about the ground (tested against the rigid-body
+  requirement) and stays energy consistent (tested: the power balance).
+* Equations of motion by Kane's method on the speeds (u, v, r, p, q, axle roll rates): a
+  symmetric 7x7 mass matrix, solved by eliminating the rotational speeds (they couple only to
+  the planar ones) and then the planar 3x3 block (:mod:`.planar`).
 * Tire loads F_zg = k_t x_t for x_t > 0 and zero in the air (eq. 30); rolling radius r_o - x_t.
 * Roll, pitch and yaw angles are measured from the yaw frame, so their rates are the states
   (eqs. 22-24 with body rates expressed in that frame).
@@ -29,15 +34,22 @@ import math
 import numpy as np
 from numba import njit
 
+from ..layouts.plant import A_SF_X
+from ..layouts.plant import A_SF_Y
+from ..layouts.plant import A_SF_Z
 from ..layouts.plant import FL
+from ..layouts.plant import FR
 from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_FRONT
 from ..layouts.plant import OMEGA
 from ..layouts.plant import PITCH
 from ..layouts.plant import PITCH_RATE
 from ..layouts.plant import POS_X
 from ..layouts.plant import POS_Y
+from ..layouts.plant import RL
 from ..layouts.plant import ROLL
 from ..layouts.plant import ROLL_RATE
+from ..layouts.plant import RR
 from ..layouts.plant import S_FACT
 from ..layouts.plant import S_MU
 from ..layouts.plant import S_ROADV
@@ -51,21 +63,27 @@ from ..layouts.plant import YAW_RATE
 from ..layouts.plant import U
 from ..layouts.plant import V
 from ..layouts.plant import W
+from ..params.packed import P_AP
 from ..params.packed import P_BS
+from ..params.packed import P_DRA
 from ..params.packed import P_DRAG
+from ..params.packed import P_ER
 from ..params.packed import P_G
 from ..params.packed import P_HP
+from ..params.packed import P_HPC
 from ..params.packed import P_HR
+from ..params.packed import P_HRC
 from ..params.packed import P_JW
 from ..params.packed import P_JX
 from ..params.packed import P_JY
 from ..params.packed import P_JZT
 from ..params.packed import P_KS
 from ..params.packed import P_KT
+from ..params.packed import P_LAM
 from ..params.packed import P_M
-from ..params.packed import P_MT
 from ..params.packed import P_MUS
 from ..params.packed import P_RO
+from ..params.packed import P_TA
 from ..params.packed import P_XI
 from ..params.packed import P_YI
 from .corner import corner_state
@@ -73,8 +91,9 @@ from .corner import corner_steer
 from .corner import horizontal_corner
 from .corner import loaded_radius
 from .planar import global_velocity
-from .planar import planar_forcing
-from .planar import planar_solve
+from .planar import planar_mass
+from .planar import point_bias
+from .planar import solve3_sym
 from .planar import store_planar
 
 
@@ -84,6 +103,42 @@ def sprung_cg_velocity(u, v, pr, qr, cph, cth, p):
     the pitch and roll pendulums, (u + h_p cos(theta) q, v - h_r cos(phi) p); pr, qr the roll and
     pitch rates (rad/s), cph, cth the cosines of roll and pitch."""
     return u + p[P_HP] * cth * qr, v - p[P_HR] * cph * pr
+
+
+@njit(cache=True, inline="always")
+def unsprung_velocity(i, vel, pr, qr, cph, cth, omega_a, p):
+    """Yaw-frame velocity of the unsprung mass of corner i (m/s): the corner point
+    (u - r y_i, v + r x_i) plus its pitch swing with the body about the pitch centre
+    (a_p,i cos(theta) q), the lateral travel of its axle's roll centre with the body's roll
+    (Delta_a cos(phi) p, zero for a horizontal roll axis) and the axle's own roll about its roll
+    centre (-e_a omega_a)."""
+    u, v, r = vel
+    return (u - r * p[P_YI + i] + p[P_AP + i] * cth * qr,
+            v + r * p[P_XI + i] + p[P_DRA + i] * cph * pr - p[P_ER + i] * omega_a)
+
+
+@njit(cache=True, inline="always")
+def axle_roll_rates(x, p):
+    """Roll rates of the front and rear axle (rad/s, positive right side down): the difference
+    of the wheels' vertical speeds over the track."""
+    return ((x[WU + FL] - x[WU + FR]) / p[P_TA], (x[WU + RL] - x[WU + RR]) / p[P_TA])
+
+
+@njit(cache=True, inline="always")
+def _eliminate(mm, rr, c, jm, rm):
+    """Schur step: remove a mode with inertia jm, coupling c = (c_u, c_v, c_r, c_p) and right-hand
+    side rm from the symmetric 4x4 system (u, v, r, p) mm (10-tuple, row-major upper triangle)
+    and rr (4-tuple): mm - c c^T / jm, rr - c rm / jm."""
+    c1, c2, c3, c4 = c
+    f1 = c1 / jm
+    f2 = c2 / jm
+    f3 = c3 / jm
+    f4 = c4 / jm
+    m11, m12, m13, m14, m22, m23, m24, m33, m34, m44 = mm
+    r1, r2, r3, r4 = rr
+    return ((m11 - c1 * f1, m12 - c1 * f2, m13 - c1 * f3, m14 - c1 * f4, m22 - c2 * f2,
+             m23 - c2 * f3, m24 - c2 * f4, m33 - c3 * f3, m34 - c3 * f4, m44 - c4 * f4),
+            (r1 - f1 * rm, r2 - f2 * rm, r3 - f3 * rm, r4 - f4 * rm))
 
 
 @njit(cache=True)
@@ -119,102 +174,181 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     sdel = math.sin(delta)
 
     vel = (u, v, r)
-    sum_fxg = 0.0
-    sum_fyg = 0.0
-    mz = 0.0
-    sum_fs = 0.0
-    q_roll = 0.0
-    q_pitch = 0.0
+    om_f, om_r = axle_roll_rates(x, p)
+    hh = 0.5 * p[P_TA]
+    # generalized forces (Kane): planar, body roll and pitch, body heave, axle roll; and the
+    # vertical force on each wheel (stored in dx[WU] until the axle accelerations are known)
+    q_u = -p[P_DRAG] * u * abs(u)
+    q_v = 0.0
+    q_r = 0.0
+    q_p = 0.0
+    q_q = 0.0
+    q_z = -m * g
+    q_af = 0.0
+    q_ar = 0.0
     for i in range(N_CORNERS):
         xi = p[P_XI + i]
         yi = p[P_YI + i]
-        xt = x[XT + i]
-        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0  # eq. (30)
-        c = corner_state(i, vel, corner_steer(i, cdel, sdel), fz, loaded_radius(p[P_RO], xt),
-                         x[OMEGA + i], s[S_MU + i], p)
-        fxg, fyg, dx[OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire, s[S_TORQUE + i],
-                                                    s[S_FACT + i], p, tc)
-        sum_fxg += fxg
-        sum_fyg += fyg
-        mz += xi * fyg - yi * fxg  # eq. (19)
+        om_a = om_f if i < N_FRONT else om_r
         # suspension (eqs. 11-12, A14-A17): compression rate = wheel rate - body corner rate
         arm_r = yi * cph + hr * sph
         arm_p = -xi * cth + hp * sth
-        zc_dot = x[W] + arm_r * pr + arm_p * qr
-        xs_dot = x[WU + i] - zc_dot
+        xs_dot = x[WU + i] - (x[W] + arm_r * pr + arm_p * qr)
         fs = p[P_KS + i] * x[XS + i] + p[P_BS + i] * xs_dot + s[S_FACT + i]
         dx[XS + i] = xs_dot
         dx[XT + i] = s[S_ROADV + i] - x[WU + i]  # eq. (A18), flat-road yaw frame
-        dx[WU + i] = (fz - p[P_MUS + i] * g - fs) / p[P_MUS + i]  # eq. (A22)
-        sum_fs += fs
-        q_roll += fs * arm_r
-        q_pitch += fs * arm_p
+        # tire: the contact patch moves with the link geometry (anti-dive travel, axle roll)
+        xt = x[XT + i]
+        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0  # eq. (30)
+        scrub = (p[P_LAM + i] * xs_dot - p[P_HPC] * cth * qr,
+                 p[P_DRA + i] * cph * pr + p[P_HRC + i] * om_a)
+        c = corner_state(i, vel, scrub, corner_steer(i, cdel, sdel), fz,
+                         loaded_radius(p[P_RO], xt), x[OMEGA + i], s[S_MU + i], p)
+        fxg, fyg, dx[OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire, s[S_TORQUE + i],
+                                                    s[S_FACT + i], p, tc)
+        lfx = p[P_LAM + i] * fxg
+        q_u += fxg
+        q_v += fyg
+        q_r += xi * fyg - yi * fxg  # eq. (19)
+        q_p += fs * arm_r + fyg * p[P_DRA + i] * cph - lfx * arm_r
+        q_q += fs * arm_p - fxg * p[P_HPC] * cth - lfx * arm_p
+        q_z += fs - lfx
+        g_i = fz - p[P_MUS + i] * g - fs + lfx  # eq. (A22) with the link force
+        dx[WU + i] = g_i
+        side = 1.0 if yi > 0.0 else -1.0
+        if i < N_FRONT:
+            q_af += side * hh * g_i + p[P_HRC + i] * fyg
+        else:
+            q_ar += side * hh * g_i + p[P_HRC + i] * fyg
 
-    drag = -p[P_DRAG] * u * abs(u)
+    # mass matrix and velocity terms (Kane): sprung mass, then the unsprung masses
     vx_cg, vy_cg = sprung_cg_velocity(u, v, pr, qr, cph, cth, p)
-    # right-hand sides of the five coupled equations (x, y, yaw, roll, pitch)
-    rx, ry, rz = planar_forcing((sum_fxg + drag, sum_fyg, mz), vel, m, (vx_cg, vy_cg),
-                                (m * hp * sth * qr * qr, m * hr * sph * pr * pr), p)
-    rphi = q_roll + m * hr * cph * (hr * sph * pr * pr + r * vx_cg)
-    rth = q_pitch + m * hp * cth * (hp * sth * qr * qr + r * vy_cg)
-    # block elimination of the symmetric mass matrix E (eq. 81): roll and pitch first
-    cr_ = m * hr * cph
-    cp_ = m * hp * cth
-    jphi = p[P_JX] + cr_ * hr * cph
-    jth = p[P_JY] + cp_ * hp * cth
-    u_dot, v_dot, r_dot = planar_solve(rx - cp_ * rth / jth, ry + cr_ * rphi / jphi, rz,
-                                       p[P_MT] - cp_ * cp_ / jth, p[P_MT] - cr_ * cr_ / jphi, p)
-    p_dot = (rphi + cr_ * v_dot) / jphi
-    q_dot = (rth - cp_ * u_dot) / jth
+    bxs, bys, bu, bv, br = point_bias(m, (vx_cg, vy_cg), (-hp * sth * qr * qr,
+                                                          hr * sph * pr * pr), r, 0.0, 0.0)
+    rhs_u = q_u - bu
+    rhs_v = q_v - bv
+    rhs_r = q_r - br
+    rhs_p = q_p + m * hr * cph * bys
+    rhs_q = q_q - m * hp * cth * bxs
+    m_uq = m * hp * cth
+    m_vp = -m * hr * cph
+    m_pp = p[P_JX] + m * hr * hr * cph * cph
+    m_qq = p[P_JY] + m * hp * hp * cth * cth
+    m_rp = 0.0
+    m_rq = 0.0
+    mf = (0.0, 0.0, 0.0, 0.0, 0.0)  # front axle roll: (c_v, c_r, c_p, inertia, rhs)
+    mr = (0.0, 0.0, 0.0, 0.0, 0.0)
+    for i in range(N_CORNERS):
+        mu_ = p[P_MUS + i]
+        xi = p[P_XI + i]
+        yi = p[P_YI + i]
+        om_a = om_f if i < N_FRONT else om_r
+        ap = p[P_AP + i] * cth
+        dr = p[P_DRA + i] * cph
+        er = p[P_ER + i]
+        bxi, byi, bu, bv, br = point_bias(
+            mu_, unsprung_velocity(i, vel, pr, qr, cph, cth, om_a, p),
+            (-p[P_AP + i] * sth * qr * qr, -p[P_DRA + i] * sph * pr * pr), r, xi, yi)
+        rhs_u -= bu
+        rhs_v -= bv
+        rhs_r -= br
+        rhs_p -= mu_ * dr * byi
+        rhs_q -= mu_ * ap * bxi
+        m_uq += mu_ * ap
+        m_qq += mu_ * ap * ap
+        m_rq -= mu_ * yi * ap
+        m_vp += mu_ * dr
+        m_rp += mu_ * xi * dr
+        m_pp += mu_ * dr * dr
+        mode = (-mu_ * er, -mu_ * xi * er, -mu_ * dr * er, mu_ * (er * er + hh * hh),
+                mu_ * er * byi)
+        if i < N_FRONT:
+            mf = (mf[0] + mode[0], mf[1] + mode[1], mf[2] + mode[2], mf[3] + mode[3],
+                  mf[4] + mode[4])
+        else:
+            mr = (mr[0] + mode[0], mr[1] + mode[1], mr[2] + mode[2], mr[3] + mode[3],
+                  mr[4] + mode[4])
+    a11, a12, a13, a22, a23, a33 = planar_mass(p)
+    mm = (a11, a12, a13, 0.0, a22, a23, m_vp, a33, m_rp, m_pp)
+    rr = (rhs_u, rhs_v, rhs_r, rhs_p)
+    # eliminate the axle rolls and the body pitch (each couples only to u, v, r, p), then the
+    # body roll, and solve the planar block
+    mm, rr = _eliminate(mm, rr, (0.0, mf[0], mf[1], mf[2]), mf[3], q_af + mf[4])
+    mm, rr = _eliminate(mm, rr, (0.0, mr[0], mr[1], mr[2]), mr[3], q_ar + mr[4])
+    mm, rr = _eliminate(mm, rr, (m_uq, 0.0, m_rq, 0.0), m_qq, rhs_q)
+    m11, m12, m13, m14, m22, m23, m24, m33, m34, m44 = mm
+    r1, r2, r3, r4 = rr
+    f1 = m14 / m44
+    f2 = m24 / m44
+    f3 = m34 / m44
+    u_dot, v_dot, r_dot = solve3_sym(
+        (m11 - m14 * f1, m12 - m14 * f2, m13 - m14 * f3, m22 - m24 * f2, m23 - m24 * f3,
+         m33 - m34 * f3), (r1 - f1 * r4, r2 - f2 * r4, r3 - f3 * r4))
+    p_dot = (r4 - m14 * u_dot - m24 * v_dot - m34 * r_dot) / m44
+    q_dot = (rhs_q - m_uq * u_dot - m_rq * r_dot) / m_qq
+    omf_dot = (q_af + mf[4] - mf[0] * v_dot - mf[1] * r_dot - mf[2] * p_dot) / mf[3]
+    omr_dot = (q_ar + mr[4] - mr[0] * v_dot - mr[1] * r_dot - mr[2] * p_dot) / mr[3]
+    # wheels: axle heave from the sum of the vertical forces, axle roll from the solve
+    heave_f = (dx[WU + FL] + dx[WU + FR]) / (p[P_MUS + FL] + p[P_MUS + FR])
+    heave_r = (dx[WU + RL] + dx[WU + RR]) / (p[P_MUS + RL] + p[P_MUS + RR])
+    dx[WU + FL] = heave_f + hh * omf_dot
+    dx[WU + FR] = heave_f - hh * omf_dot
+    dx[WU + RL] = heave_r + hh * omr_dot
+    dx[WU + RR] = heave_r - hh * omr_dot
 
     dx[U] = u_dot
     dx[V] = v_dot
     dx[YAW_RATE] = r_dot
     dx[ROLL_RATE] = p_dot
     dx[PITCH_RATE] = q_dot
-    dx[W] = (sum_fs - m * g) / m  # eq. (16) in the yaw frame
+    dx[W] = q_z / m  # eq. (16) in the yaw frame, with the link forces
     dx[ROLL] = pr
     dx[PITCH] = qr
     dx[YAW] = r
     dx[POS_X], dx[POS_Y] = global_velocity(u, v, x[YAW])
     store_planar(aux, u_dot, v_dot, vel, delta, p)
+    aux[A_SF_X] = u_dot + hp * cth * q_dot + bxs
+    aux[A_SF_Y] = v_dot - hr * cph * p_dot + bys
+    aux[A_SF_Z] = dx[W] + g
 
 
 @njit(cache=True)
 def energy14(x, p):
     """Mechanical energy of the 14-DOF state, J, up to a constant (flat road).
 
-    Kinetic energy of the sprung mass (c.g. velocity including the roll/pitch pendulum terms),
-    unsprung masses and wheels, plus spring, tire and gravity potential. The sprung c.g. height is
-    recovered from the front-left corner chain: z_cg = -x_t - x_s - dz(phi, theta).
+    Kinetic energy of the sprung mass (c.g. velocity with the roll/pitch pendulum terms, the
+    rotations), the unsprung masses (:func:`unsprung_velocity`, vertical speed) and the wheel
+    spins, plus spring, tire and gravity potential. The sprung c.g. height is recovered from the
+    front-left corner chain: z_cg = -x_t - x_s - dz(phi, theta).
     """
     ph = x[ROLL]
     th = x[PITCH]
-    vx, vy = sprung_cg_velocity(x[U], x[V], x[ROLL_RATE], x[PITCH_RATE], math.cos(ph),
-                                math.cos(th), p)
+    cph = math.cos(ph)
+    cth = math.cos(th)
+    pr = x[ROLL_RATE]
+    qr = x[PITCH_RATE]
+    vel = (x[U], x[V], x[YAW_RATE])
+    vx, vy = sprung_cg_velocity(x[U], x[V], pr, qr, cph, cth, p)
+    om_f, om_r = axle_roll_rates(x, p)
     m = p[P_M]
     g = p[P_G]
-    u = x[U]
-    v = x[V]
-    r = x[YAW_RATE]
     e = 0.5 * m * (vx * vx + vy * vy + x[W] * x[W])
-    e += 0.5 * (p[P_JX] * x[ROLL_RATE] ** 2 + p[P_JY] * x[PITCH_RATE] ** 2)
+    e += 0.5 * (p[P_JX] * pr * pr + p[P_JY] * qr * qr)
     jz_s = p[P_JZT]
     for i in range(N_CORNERS):
-        xi = p[P_XI + i]
-        yi = p[P_YI + i]
         mu_ = p[P_MUS + i]
-        jz_s -= mu_ * (xi * xi + yi * yi)
-        e += 0.5 * mu_ * ((u - r * yi) ** 2 + (v + r * xi) ** 2 + x[WU + i] ** 2)
+        jz_s -= mu_ * (p[P_XI + i] ** 2 + p[P_YI + i] ** 2)
+        ux, uy = unsprung_velocity(i, vel, pr, qr, cph, cth, om_f if i < N_FRONT else om_r, p)
+        e += 0.5 * mu_ * (ux * ux + uy * uy + x[WU + i] ** 2)
         e += 0.5 * p[P_JW] * x[OMEGA + i] ** 2
         e += 0.5 * p[P_KS + i] * x[XS + i] ** 2
         xt = x[XT + i]
         if xt > 0.0:
             e += 0.5 * p[P_KT + i] * xt * xt
         e += mu_ * g * (-xt)
-    e += 0.5 * jz_s * r * r
-    dz = (p[P_YI + FL] * math.sin(ph) - p[P_HR] * math.cos(ph) - p[P_XI + FL] * math.sin(th)
-          - p[P_HP] * math.cos(th))
+    e += 0.5 * jz_s * vel[2] ** 2
+    dz = (p[P_YI + FL] * math.sin(ph) - p[P_HR] * cph - p[P_XI + FL] * math.sin(th)
+          - p[P_HP] * cth)
     z_cg = -x[XT + FL] - x[XS + FL] - dz
     e += m * g * z_cg
     return e

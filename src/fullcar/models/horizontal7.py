@@ -14,6 +14,11 @@ import math
 
 from numba import njit
 
+from ..layouts.plant import A_AX
+from ..layouts.plant import A_AY
+from ..layouts.plant import A_SF_X
+from ..layouts.plant import A_SF_Y
+from ..layouts.plant import A_SF_Z
 from ..layouts.plant import H_OMEGA
 from ..layouts.plant import H_U
 from ..layouts.plant import H_V
@@ -27,7 +32,9 @@ from ..layouts.plant import S_STEER
 from ..layouts.plant import S_TORQUE
 from ..params.packed import P_DRAG
 from ..params.packed import P_FZS
-from ..params.packed import P_MT
+from ..params.packed import P_G
+from ..params.packed import P_M
+from ..params.packed import P_MUS
 from ..params.packed import P_RO
 from ..params.packed import P_XI
 from ..params.packed import P_XT0
@@ -37,8 +44,9 @@ from .corner import corner_steer
 from .corner import horizontal_corner
 from .corner import loaded_radius
 from .planar import global_velocity
-from .planar import planar_forcing
-from .planar import planar_solve
+from .planar import planar_mass
+from .planar import point_bias
+from .planar import solve3_sym
 from .planar import store_planar
 
 
@@ -57,23 +65,34 @@ def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     delta = s[S_STEER]
     cdel = math.cos(delta)
     sdel = math.sin(delta)
-    sum_fxg = 0.0
-    sum_fyg = 0.0
-    mz = 0.0
+    # generalized forces and the velocity terms of the masses, all rigid in the yaw frame:
+    # the sprung mass at the reference point, the unsprung masses at their corners
+    q_u = -p[P_DRAG] * u * abs(u)
+    q_v = 0.0
+    q_r = 0.0
+    _, _, bu, bv, br = point_bias(p[P_M], (u, v), (0.0, 0.0), r, 0.0, 0.0)
     for i in range(N_CORNERS):
-        c = corner_state(i, vel, corner_steer(i, cdel, sdel), p[P_FZS + i],
+        xi = p[P_XI + i]
+        yi = p[P_YI + i]
+        c = corner_state(i, vel, (0.0, 0.0), corner_steer(i, cdel, sdel), p[P_FZS + i],
                          loaded_radius(p[P_RO], p[P_XT0 + i]), x[H_OMEGA + i], s[S_MU + i], p)
         fxg, fyg, dx[H_OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire,
                                                       s[S_TORQUE + i], 0.0, p, tc)
-        sum_fxg += fxg
-        sum_fyg += fyg
-        mz += p[P_XI + i] * fyg - p[P_YI + i] * fxg  # eq. (3)
-    drag = -p[P_DRAG] * u * abs(u)
-    rx, ry, rz = planar_forcing((sum_fxg + drag, sum_fyg, mz), vel, 0.0, (u, v), (0.0, 0.0), p)
-    u_dot, v_dot, r_dot = planar_solve(rx, ry, rz, p[P_MT], p[P_MT], p)
+        q_u += fxg
+        q_v += fyg
+        q_r += xi * fyg - yi * fxg  # eq. (3)
+        _, _, mu_u, mu_v, mu_r = point_bias(p[P_MUS + i], (u - r * yi, v + r * xi), (0.0, 0.0),
+                                            r, xi, yi)
+        bu += mu_u
+        bv += mu_v
+        br += mu_r
+    u_dot, v_dot, r_dot = solve3_sym(planar_mass(p), (q_u - bu, q_v - bv, q_r - br))
     dx[H_U] = u_dot
     dx[H_V] = v_dot
     dx[H_YAW_RATE] = r_dot
     dx[H_YAW] = r
     dx[H_X], dx[H_Y] = global_velocity(u, v, x[H_YAW])
     store_planar(aux, u_dot, v_dot, vel, delta, p)
+    aux[A_SF_X] = aux[A_AX]  # the sprung c.g. is the reference point; no roll or pitch
+    aux[A_SF_Y] = aux[A_AY]
+    aux[A_SF_Z] = p[P_G]

@@ -1,9 +1,13 @@
 """The whole vehicle's planar motion in the yaw frame, shared by the 14-DOF and the 7-DOF
-horizontal models (thesis eqs. 1-3 and 17-19; the formulation is derived in docs/models.md).
+horizontal models (thesis eqs. 1-3 and 17-19; derived in docs/models.md, "Equations of motion").
 
-The momentum balance of the sprung mass (which may swing on its roll/pitch pendulum) and the four
-unsprung masses (points at the corners (x_i, y_i)) in the road plane rotating with the heading:
-the 7-DOF horizontal model is the case of no pendulum (rigid body, zero pendulum mass).
+The equations come from Kane's method on the generalized speeds: the planar velocity (u, v) of
+the body reference point and the yaw rate r, plus, in the 14-DOF model, the rotational speeds of
+the sprung mass (roll, pitch) and of the axles (roll). Every mass k is a point with a yaw-frame
+velocity V_k linear in the speeds, V_k = Phi_k y; its contribution to the equations is
+m_k Phi_k^T (Phi_k y' + dPhi_k/dt y + r x V_k). This module holds the parts every model shares:
+a point mass's velocity-dependent terms in the planar rows, the planar block of the mass matrix,
+its solve, and the output helpers.
 """
 
 from __future__ import annotations
@@ -27,45 +31,47 @@ from ..params.packed import P_SY
 
 
 @njit(cache=True, inline="always")
-def planar_forcing(fsum, vel, m_p, vcg, pend, p):
-    """Right-hand sides (x, y, yaw) of the planar momentum balance, without the mass matrix.
+def point_bias(mk, vk, dphi, r, xk, yk):
+    """Velocity-dependent acceleration terms of a point mass, projected on the planar rows.
 
-    fsum = (sum F_xg + drag, sum F_yg, M_z): yaw-frame tire forces plus drag (N) and their yaw
-    moment about the body reference point (N m, eq. 19); vel = (u, v, r) of the reference point;
-    m_p the mass on the pendulum (the sprung mass, kg; 0 for a rigid vehicle); vcg = (vx, vy) the
-    velocity of its c.g. (m/s); pend = (m h_p sin(theta) q^2, m h_r sin(phi) p^2) its pendulum's
-    centripetal forces (N). The rest of the mass, m_T - m_p, moves with the reference point;
-    sum m_u x_i and sum m_u y_i put the unsprung masses at their corners.
-    Returns (rx, ry, rz) in N, N and N m.
+    mk: mass (kg); vk = (V_x, V_y): its yaw-frame velocity (m/s); dphi = (x, y) components of
+    dPhi/dt y (m/s^2, the pendulum terms); r: yaw rate; (xk, yk): its lever for the yaw row (m).
+    The mass's acceleration is Phi y' + b with b = dphi + r x V = (dphi_x - r V_y, dphi_y + r V_x).
+    Returns (b_x, b_y, m b_x, m b_y, m (x b_y - y b_x)): b itself (for the rotational rows) and
+    what the mass subtracts from the u, v and r rows.
     """
-    fx, fy, mz = fsum
-    u, v, r = vel
-    vx_cg, vy_cg = vcg
-    pend_x, pend_y = pend
-    rest = p[P_MT] - m_p
-    sx = p[P_SX]
-    sy = p[P_SY]
-    rx = fx + pend_x + m_p * r * vy_cg + rest * r * v + r * r * sx
-    ry = fy - pend_y - m_p * r * vx_cg - rest * r * u + r * r * sy
-    rz = mz - sx * r * u - sy * r * v
-    return rx, ry, rz
+    vx, vy = vk
+    dx, dy = dphi
+    bx = dx - r * vy
+    by = dy + r * vx
+    return bx, by, mk * bx, mk * by, mk * (xk * by - yk * bx)
 
 
 @njit(cache=True, inline="always")
-def planar_solve(bx, by, rz, a11, a22, p):
-    """Solve the planar block of the mass matrix (eq. 81) for (u', v', r'):
+def planar_mass(p):
+    """The planar block of the mass matrix (u, v, r rows): [[m_T, 0, -s_y], [0, m_T, s_x],
+    [-s_y, s_x, J_zT]] as the 6-tuple (a11, a12, a13, a22, a23, a33), with s_x, s_y = sum m_u x_i,
+    sum m_u y_i and J_zT the whole vehicle's yaw inertia (eqs. 1-3)."""
+    return p[P_MT], 0.0, -p[P_SY], p[P_MT], p[P_SX], p[P_JZT]
 
-        a11 u' - sy r' = bx,   a22 v' + sx r' = by,   -sy u' + sx v' + J_zT r' = rz
 
-    with sx, sy = sum m_u x_i, sum m_u y_i and J_zT the total yaw inertia. a11, a22 are the
-    effective masses (m_T for a rigid vehicle; less where the sprung mass's roll or pitch takes
-    part of the force, after eliminating p' and q'), bx, by the reduced forcing (N)."""
-    sx = p[P_SX]
-    sy = p[P_SY]
-    r_dot = (rz + sy * bx / a11 - sx * by / a22) / (p[P_JZT] - sy * sy / a11 - sx * sx / a22)
-    u_dot = (bx + sy * r_dot) / a11
-    v_dot = (by - sx * r_dot) / a22
-    return u_dot, v_dot, r_dot
+@njit(cache=True, inline="always")
+def solve3_sym(m, b):
+    """Solve the symmetric 3x3 system m y = b, m = (a11, a12, a13, a22, a23, a33), by LDL^T
+    elimination (the planar mass block is positive definite). Returns y as a 3-tuple."""
+    a11, a12, a13, a22, a23, a33 = m
+    b1, b2, b3 = b
+    l21 = a12 / a11
+    l31 = a13 / a11
+    d2 = a22 - l21 * a12
+    l32 = (a23 - l31 * a12) / d2
+    d3 = a33 - l31 * a13 - l32 * (a23 - l31 * a12)
+    z2 = b2 - l21 * b1
+    z3 = b3 - l31 * b1 - l32 * z2
+    y3 = z3 / d3
+    y2 = z2 / d2 - l32 * y3
+    y1 = b1 / a11 - l21 * y2 - l31 * y3
+    return y1, y2, y3
 
 
 @njit(cache=True, inline="always")

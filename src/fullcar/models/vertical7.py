@@ -11,6 +11,8 @@ describes z_t = z_u - z_o and is not used. Corner order here is fl, fr, rl, rr; 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -18,6 +20,9 @@ from ..layouts.plant import A_AX
 from ..layouts.plant import A_AY
 from ..layouts.plant import A_MX
 from ..layouts.plant import A_MY
+from ..layouts.plant import A_SF_X
+from ..layouts.plant import A_SF_Y
+from ..layouts.plant import A_SF_Z
 from ..layouts.plant import A_STEER
 from ..layouts.plant import L_PITCH
 from ..layouts.plant import L_PITCH_RATE
@@ -124,3 +129,6 @@ def rhs7v(x, s, p, lin, dx, aux):
     aux[A_MX] = s[S_MX]
     aux[A_MY] = s[S_MY]
     aux[A_STEER] = 0.0
+    aux[A_SF_X] = math.nan  # the linear vertical model has no planar motion
+    aux[A_SF_Y] = math.nan
+    aux[A_SF_Z] = math.nan

@@ -4,13 +4,13 @@ from ..layouts.core import CORNERS
 from .fields import ParameterError
 from .fields import describe
 from .fields import param
+from .presets import PRESETS
+from .presets import load_vehicle
+from .presets import vehicle
+from .presets import vehicle_from_dict
 from .vehicles import GRAVITY
-from .vehicles import PRESETS
 from .vehicles import THESIS_WHEEL_NUMBER
 from .vehicles import Vehicle
-from .vehicles import load_vehicle
-from .vehicles import vehicle
-from .vehicles import vehicle_from_dict
 
 __all__ = [
     "CORNERS",

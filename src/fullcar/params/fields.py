@@ -29,11 +29,13 @@ def param(
     lo_open: bool = False,
     hi_open: bool = False,
     symbol: str = "",
+    optional: bool = False,
 ) -> Any:
     """Declare a float parameter with unit, description, bounds and thesis symbol.
 
     ``lo_open``/``hi_open`` make the bound strict (``lo < x`` instead of ``lo <= x``).
-    A field with ``default=None`` is required.
+    A field with ``default=None`` is required, unless ``optional``: then None means "derived
+    from other fields" (the field's doc says how) and is neither validated nor written to files.
     """
     meta = {
         "unit": unit,
@@ -43,7 +45,10 @@ def param(
         "lo_open": lo_open,
         "hi_open": hi_open,
         "symbol": symbol,
+        "optional": optional,
     }
+    if optional:
+        return dataclasses.field(default=None, metadata=meta)
     if default is None:
         return dataclasses.field(metadata=meta)
     return dataclasses.field(default=float(default), metadata=meta)
@@ -85,6 +90,8 @@ def validate_dataclass(obj: Any, source: str | None = None) -> None:
     src = source or type(obj).__name__
     for f in dataclasses.fields(obj):
         if "unit" not in f.metadata:
+            continue
+        if f.metadata.get("optional") and getattr(obj, f.name) is None:
             continue
         v = check_value(src, f.name, getattr(obj, f.name), f.metadata)
         object.__setattr__(obj, f.name, v)

@@ -15,7 +15,6 @@ import numpy as np
 from ..layouts.core import Layout
 from ..layouts.core import corner
 from ..layouts.core import scalar
-from ..units import STANDARD_GRAVITY
 
 _FIELDS = [
     (scalar("m", "kg", "sprung mass"), "sprung_mass"),
@@ -28,7 +27,7 @@ _FIELDS = [
     (scalar("jw", "kg m^2", "wheel spin inertia"), "wheel_inertia"),
     (scalar("friction", "-", "friction scale"), "friction"),
     (scalar("vlow", "m/s", "low-speed slip regularisation speed (a simulation option)"), None),
-    (scalar("g", "m/s^2", "gravity"), lambda v: STANDARD_GRAVITY),
+    (scalar("g", "m/s^2", "gravity"), "gravity"),
     (scalar("crr", "-", "rolling-resistance coefficient"), "rolling_resistance"),
     (scalar("drag", "kg/m", "0.5 rho C_d A"), lambda v: 0.5 * v.air_density * v.drag_area),
     (scalar("mt", "kg", "total mass"), "total_mass"),
@@ -49,6 +48,19 @@ _FIELDS = [
     (corner("ca", "N/rad", "linear cornering stiffness"), "cornering_stiffnesses"),
     (corner("xs0", "m", "static suspension compression"), "static_suspension_deflection"),
     (corner("xt0", "m", "static tire compression"), "static_tire_deflection"),
+    # load-transfer geometry (docs/models.md, "Link forces")
+    (scalar("hpc", "m", "pitch-centre height above ground"), "pitch_centre_height"),
+    (corner("hrc", "m", "roll-centre height of the corner's axle"), "corner_roll_centre_heights"),
+    (corner("dra", "m", "roll axis at the c.g. minus the axle's roll centre (inclined axis)"),
+     lambda v: v.roll_axis_height - v.corner_roll_centre_heights),
+    (corner("er", "m", "axle roll arm: static wheel-centre height minus the roll centre"),
+     lambda v: v.wheel_centre_heights - v.corner_roll_centre_heights),
+    (corner("ap", "m", "unsprung pitch arm: static wheel-centre height minus the pitch centre"),
+     lambda v: v.wheel_centre_heights - v.pitch_centre_height),
+    (corner("lam", "-", "anti-dive/anti-squat ratio h_pc / x_i: longitudinal contact travel "
+            "per unit suspension compression"),
+     lambda v: v.pitch_centre_height / v.corner_x),
+    (scalar("ta", "m", "track a + b"), "track"),
 ]
 
 PARAMS = Layout("packed vehicle parameters", "P_", "PARAM", [f for f, _ in _FIELDS])

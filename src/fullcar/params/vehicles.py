@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from ..units import STANDARD_GRAVITY as GRAVITY
 from .fields import ParameterError
-from .fields import check_value
 from .fields import describe
 from .fields import param
 from .fields import validate_dataclass
@@ -61,9 +58,11 @@ class Vehicle:
     )
     # --- geometry ---
     cg_to_front_axle: float = param(
-        unit="m", doc="c.g. to front axle", lo=0, hi=5, hi_open=False, symbol="c"
+        unit="m", doc="c.g. to front axle", lo=0, lo_open=True, hi=5, symbol="c"
     )
-    cg_to_rear_axle: float = param(unit="m", doc="c.g. to rear axle", lo=0, hi=5, symbol="d")
+    cg_to_rear_axle: float = param(
+        unit="m", doc="c.g. to rear axle", lo=0, lo_open=True, hi=5, symbol="d"
+    )
     half_track_right: float = param(
         unit="m", doc="c.g. to the right wheels", lo=0, lo_open=True, hi=2, symbol="a"
     )
@@ -79,6 +78,15 @@ class Vehicle:
     )
     cg_to_pitch_axis: float = param(
         unit="m", doc="c.g. height above the pitch axis", lo=0, hi=3, symbol="h_p"
+    )
+    roll_centre_height_front: float | None = param(
+        unit="m", doc="front roll-centre height above ground (default: cg_height - "
+        "cg_to_roll_axis, the thesis's single roll axis)", lo=-1, hi=3, optional=True,
+        symbol="h_rc,f",
+    )
+    roll_centre_height_rear: float | None = param(
+        unit="m", doc="rear roll-centre height above ground (default: cg_height - "
+        "cg_to_roll_axis)", lo=-1, hi=3, optional=True, symbol="h_rc,r",
     )
     # --- suspension ---
     spring_front: float = param(
@@ -147,14 +155,23 @@ class Vehicle:
         0.0, unit="m^2", doc="aerodynamic drag coefficient times frontal area (C_d A)", lo=0, hi=5
     )
     air_density: float = param(1.2, unit="kg/m^3", doc="air density", lo=0, lo_open=True, hi=2)
+    gravity: float = param(
+        GRAVITY, unit="m/s^2", doc="gravitational acceleration", lo=0, lo_open=True, hi=30,
+        symbol="g",
+    )
 
     def __post_init__(self) -> None:
         validate_dataclass(self, f"vehicle '{self.name}'")
-        if self.cg_to_front_axle + self.cg_to_rear_axle <= 0:
+        src = f"vehicle '{self.name}'"
+        h_ra = self.cg_height - self.cg_to_roll_axis
+        ra_cg = self._roll_axis_height_at_cg()
+        if abs(ra_cg - h_ra) > 1e-6:
             raise ParameterError(
-                f"vehicle '{self.name}': wheelbase c + d = "
-                f"{self.cg_to_front_axle + self.cg_to_rear_axle:g} m must be > 0"
-            )
+                f"{src}: the roll axis through the roll centres "
+                f"({self.roll_centre_heights[0]:g} m front, {self.roll_centre_heights[1]:g} m "
+                f"rear) lies {ra_cg:g} m above ground at the c.g.; cg_height - cg_to_roll_axis "
+                f"= {h_ra:g} m. Set cg_to_roll_axis = {self.cg_height - ra_cg:.6g} m or change "
+                "the roll-centre heights")
         for axle in ("front", "rear"):
             defl = self.static_tire_deflection[0 if axle == "front" else 2]
             if defl >= self.tire_radius:
@@ -164,6 +181,49 @@ class Vehicle:
                 )
 
     # ------------------------------------------------------------------ derived quantities
+    @property
+    def roll_centre_heights(self) -> tuple[float, float]:
+        """(front, rear) roll-centre heights above ground, m. The roll axis through them passes
+        cg_to_roll_axis below the c.g.: with neither given both are cg_height - cg_to_roll_axis
+        (one horizontal roll axis, as in the thesis); with one given the other follows."""
+        h_ra = self.cg_height - self.cg_to_roll_axis
+        f, r = self.roll_centre_height_front, self.roll_centre_height_rear
+        c, d = self.cg_to_front_axle, self.cg_to_rear_axle
+        if f is None and r is None:
+            return h_ra, h_ra
+        if r is None:
+            return f, (h_ra * (c + d) - f * d) / c
+        if f is None:
+            return (h_ra * (c + d) - r * c) / d, r
+        return f, r
+
+    def _roll_axis_height_at_cg(self) -> float:
+        f, r = self.roll_centre_heights
+        c, d = self.cg_to_front_axle, self.cg_to_rear_axle
+        return (f * d + r * c) / (c + d)
+
+    @property
+    def roll_axis_height(self) -> float:
+        """Height of the roll axis above ground at the c.g., cg_height - cg_to_roll_axis, m."""
+        return self.cg_height - self.cg_to_roll_axis
+
+    @property
+    def pitch_centre_height(self) -> float:
+        """Height of the pitch axis above ground, cg_height - cg_to_pitch_axis, m: the
+        longitudinal forces reach the body there (anti-dive / anti-squat geometry)."""
+        return self.cg_height - self.cg_to_pitch_axis
+
+    @property
+    def corner_roll_centre_heights(self) -> np.ndarray:
+        """Roll-centre height of each corner's axle, m, shape (4,)."""
+        f, r = self.roll_centre_heights
+        return np.array([f, f, r, r])
+
+    @property
+    def wheel_centre_heights(self) -> np.ndarray:
+        """Static wheel-centre height (loaded radius) per corner, r_o - x_t,static, m, (4,)."""
+        return self.tire_radius - self.static_tire_deflection
+
     @property
     def wheelbase(self) -> float:
         """c + d, m."""
@@ -239,13 +299,13 @@ class Vehicle:
         """
         a, b = self.half_track_right, self.half_track_left
         c, d = self.cg_to_front_axle, self.cg_to_rear_axle
-        w = self.sprung_mass * GRAVITY / ((a + b) * (c + d))
+        w = self.sprung_mass * self.gravity / ((a + b) * (c + d))
         return np.array([a * d, b * d, a * c, b * c]) * w
 
     @property
     def static_wheel_loads(self) -> np.ndarray:
         """Static vertical tire loads F_zg,static, N, shape (4,) (thesis eqs. 31-34)."""
-        return self.static_sprung_share + self.unsprung_masses * GRAVITY
+        return self.static_sprung_share + self.unsprung_masses * self.gravity
 
     @property
     def static_suspension_deflection(self) -> np.ndarray:
@@ -287,7 +347,7 @@ class Vehicle:
     @property
     def understeer_gradient_deg_per_g(self) -> float:
         """Linear understeer gradient in deg/g (edge unit), positive = understeer."""
-        return math.degrees(self.understeer_gradient * GRAVITY)
+        return math.degrees(self.understeer_gradient * self.gravity)
 
     # ------------------------------------------------------------------ I/O
     def to_dict(self) -> dict:
@@ -318,81 +378,7 @@ def _to_toml_text(v: Vehicle) -> str:
     lines.append("")
     lines.append("[vehicle]")
     for f in dataclasses.fields(v):
-        if "unit" not in f.metadata:
+        if "unit" not in f.metadata or getattr(v, f.name) is None:
             continue
         lines.append(f"{f.name} = {float(getattr(v, f.name))!r}  # {f.metadata['unit']}")
     return "\n".join(lines) + "\n"
-
-
-def _param_fields() -> dict[str, dataclasses.Field]:
-    return {f.name: f for f in dataclasses.fields(Vehicle) if "unit" in f.metadata}
-
-
-def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
-    """Build a :class:`Vehicle` from a parsed TOML document (``name``, ``description``,
-    ``[vehicle]`` table). Unknown, missing, mistyped, non-finite or out-of-range values raise
-    :class:`ParameterError` naming ``source`` and the field."""
-    top_allowed = {"name", "description", "vehicle"}
-    for k in data:
-        if k not in top_allowed:
-            raise ParameterError(f"{source}: unknown key '{k}'; allowed: {sorted(top_allowed)}")
-    table = data.get("vehicle")
-    if not isinstance(table, dict):
-        raise ParameterError(f"{source}: missing table [vehicle]")
-    fields = _param_fields()
-    for k in table:
-        if k not in fields:
-            raise ParameterError(
-                f"{source}: unknown key '{k}' in [vehicle]; valid keys: {', '.join(fields)}"
-            )
-    kwargs: dict = {}
-    for name, f in fields.items():
-        if name not in table:
-            if f.default is dataclasses.MISSING:
-                raise ParameterError(
-                    f"{source}: missing required key '{name}' ({f.metadata['doc']}, "
-                    f"{f.metadata['unit']})"
-                )
-            continue
-        kwargs[name] = check_value(source, name, table[name], f.metadata)
-    for key in ("name", "description"):
-        if key in data:
-            if not isinstance(data[key], str):
-                raise ParameterError(f"{source}: '{key}' must be a string, got {data[key]!r}")
-            kwargs[key] = data[key]
-    try:
-        return Vehicle(**kwargs)
-    except ParameterError as e:
-        raise ParameterError(f"{source}: {e}") from None
-
-
-def load_vehicle(path: str | Path) -> Vehicle:
-    """Read a vehicle TOML file; every bad value is reported with the file and field name."""
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"vehicle file not found: {p}")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as e:
-        raise ParameterError(f"{p}: not valid TOML: {e}") from None
-    return vehicle_from_dict(data, source=str(p))
-
-
-PRESETS = ("oversteer", "understeer", "neutral")
-"""Names of the shipped presets (thesis Table 4.1, with the thesis's names)."""
-
-
-def vehicle(name: str = "neutral", **overrides: float) -> Vehicle:
-    """A shipped preset by name (``oversteer``, ``understeer``, ``neutral``), or a TOML path.
-
-    Keyword overrides replace fields, e.g. ``vehicle("neutral", friction=0.5)``.
-    """
-    if name in PRESETS:
-        text = resources.files("fullcar.params").joinpath(f"presets/{name}.toml").read_text()
-        v = vehicle_from_dict(tomllib.loads(text), source=f"preset '{name}'")
-    elif Path(name).suffix == ".toml" or Path(name).is_file():
-        v = load_vehicle(name)
-    else:
-        raise ValueError(f"unknown vehicle '{name}'; valid presets: {', '.join(PRESETS)} "
-                         "or a path to a .toml file")
-    return dataclasses.replace(v, **overrides) if overrides else v

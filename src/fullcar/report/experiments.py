@@ -233,15 +233,26 @@ def exp_amc(out: Path, quick: bool) -> Outcome:
                 f"{o.metrics['amc_curve']['roll_ref_deg_at_3s']:.1f}"),
                ("roll at 3 s passive / AMC [deg]", "AMC short of the desired",
                 f"{roll3['passive']:.1f} / {roll3['amc']:.1f}")]
+    # what the links carry of the front difference (roll-centre theory: the sprung share at the
+    # roll-centre height and the unsprung masses at their wheel centres), which no suspension
+    # force can change
+    ay3 = {k: value_at(r, "ay", t3) for k, r in runs.items()}
+    link = {k: 2.0 / car.track * (car.sprung_mass * car.cg_to_rear_axle / car.wheelbase
+                                  * car.roll_centre_heights[0] + 2.0 * car.unsprung_mass_front
+                                  * car.wheel_centre_heights[0]) * ay3[k] for k in runs}
+    o.metrics["amc_curve"]["fz_front_lr_diff_links_N_at_3s"] = link
+    o.table.append(("of which the links carry, passive / AMC [N]", "-",
+                    f"{link['passive']:,.0f} / {link['amc']:,.0f}"))
     ok = (dfz["amc"] < 0.6 * dfz["passive"] and abs(dfy["amc"]) < 1000
           and abs(dfy["amc"]) < 0.5 * abs(dfy["passive"])
           and abs(o.metrics["amc_curve"]["roll_ref_deg_at_3s"] + 20) < 0.1)
     o.verdict = "reproduced" if ok else "partly"
-    o.reason = (f"AMC cuts the front vertical-force difference from {dfz['passive']:,.0f} N to "
-                f"{dfz['amc']:,.0f} N and the lateral-force difference from "
-                f"{dfy['passive']:,.0f} N to {dfy['amc']:,.0f} N; the desired roll saturates at "
-                "-20 deg. Our passive differences are smaller than the thesis's because our "
-                "Pacejka tire and load transfer differ; the ordering and the AMC numbers match.")
+    o.reason = (f"AMC cuts the front vertical-force difference from {dfz['passive']:,.0f} N "
+                f"(thesis 5,700 N) to {dfz['amc']:,.0f} N (thesis 2,100 N) and the lateral-force "
+                f"difference from {dfy['passive']:,.0f} N to {dfy['amc']:,.0f} N; the desired "
+                f"roll saturates at -20 deg. {link['amc']:,.0f} N of the AMC's front difference "
+                "is carried by the suspension links (roll-centre theory, which the model "
+                "matches to 1 %), which no actuator force can change.")
     return o
 
 

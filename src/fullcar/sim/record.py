@@ -22,6 +22,9 @@ from ..layouts.plant import A_FZ
 from ..layouts.plant import A_KAPPA
 from ..layouts.plant import A_MX
 from ..layouts.plant import A_MY
+from ..layouts.plant import A_SF_X
+from ..layouts.plant import A_SF_Y
+from ..layouts.plant import A_SF_Z
 from ..layouts.plant import A_STEER
 from ..layouts.plant import A_TORQUE
 from ..layouts.plant import N_CORNERS
@@ -54,7 +57,10 @@ from ..layouts.run import SET_PITCH
 from ..layouts.run import SET_ROLL
 from ..layouts.signals import G_ALPHA
 from ..layouts.signals import G_AX
+from ..layouts.signals import G_AX_IMU
 from ..layouts.signals import G_AY
+from ..layouts.signals import G_AY_IMU
+from ..layouts.signals import G_AZ_IMU
 from ..layouts.signals import G_BETA
 from ..layouts.signals import G_FACT
 from ..layouts.signals import G_FX
@@ -64,8 +70,12 @@ from ..layouts.signals import G_KAPPA
 from ..layouts.signals import G_MX
 from ..layouts.signals import G_MY
 from ..layouts.signals import G_PITCH
+from ..layouts.signals import G_PITCH_RATE
+from ..layouts.signals import G_PITCH_RATE_BODY
 from ..layouts.signals import G_PITCH_REF
 from ..layouts.signals import G_ROLL
+from ..layouts.signals import G_ROLL_RATE
+from ..layouts.signals import G_ROLL_RATE_BODY
 from ..layouts.signals import G_ROLL_REF
 from ..layouts.signals import G_SPEED
 from ..layouts.signals import G_STEER
@@ -76,6 +86,7 @@ from ..layouts.signals import G_TORQUE_CMD
 from ..layouts.signals import G_U
 from ..layouts.signals import G_V
 from ..layouts.signals import G_YAW_RATE
+from ..layouts.signals import G_YAW_RATE_BODY
 from ..layouts.signals import G_YAW_RATE_REF
 from ..layouts.signals import MAP_SIGNAL
 from ..layouts.signals import MAP_STATE
@@ -107,6 +118,27 @@ def fill_row(model, t, x, aux, cout, row):
     row[G_STEER] = aux[A_STEER]
     row[G_MX] = aux[A_MX]
     row[G_MY] = aux[A_MY]
+    # what a body-fixed IMU at the sprung c.g. reads: the yaw-frame specific force and angular
+    # velocity turned into the body axes (body to yaw frame: R_y(theta) R_x(phi), ISO 8855)
+    ph = row[G_ROLL] if row[G_ROLL] == row[G_ROLL] else 0.0
+    th = row[G_PITCH] if row[G_PITCH] == row[G_PITCH] else 0.0
+    cph = math.cos(ph)
+    sph = math.sin(ph)
+    cth = math.cos(th)
+    sth = math.sin(th)
+    fx = aux[A_SF_X]
+    fy = aux[A_SF_Y]
+    fz = aux[A_SF_Z]
+    f3 = sth * fx + cth * fz
+    row[G_AX_IMU] = cth * fx - sth * fz
+    row[G_AY_IMU] = cph * fy + sph * f3
+    row[G_AZ_IMU] = -sph * fy + cph * f3
+    r = row[G_YAW_RATE]
+    q = row[G_PITCH_RATE] if row[G_PITCH_RATE] == row[G_PITCH_RATE] else 0.0
+    pr = row[G_ROLL_RATE] if row[G_ROLL_RATE] == row[G_ROLL_RATE] else 0.0
+    row[G_ROLL_RATE_BODY] = pr - r * sth
+    row[G_PITCH_RATE_BODY] = q * cph + r * cth * sph
+    row[G_YAW_RATE_BODY] = r * cth * cph - q * sph
     for i in range(N_CORNERS):
         row[G_FZ + i] = aux[A_FZ + i]
         row[G_FX + i] = aux[A_FX + i]

@@ -16,10 +16,12 @@ from ..control import deterministic_preview
 from ..control import resolve_control
 from ..layouts import run as LR
 from ..layouts.core import CORNERS
+from ..layouts.plant import H_OMEGA
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import N_STATE_7H
 from ..layouts.plant import N_STATE_7V
 from ..layouts.plant import N_STATE_14
+from ..layouts.plant import OMEGA
 from ..layouts.plant import STATE_7H
 from ..layouts.plant import STATE_7V
 from ..layouts.plant import STATE_14
@@ -37,6 +39,7 @@ from ..params import Vehicle
 from ..params.packed import P_FRICTION
 from ..params.packed import pack_vehicle
 from ..tires import TIRE_LINEAR
+from ..tires import TIRE_LINEAR_FIXED
 from ..tires import resolve_tire
 from .expstep import stiff_rate
 from .inputs import road_velocity_samples
@@ -79,7 +82,7 @@ def _lateral_coef(vehicle: Vehicle, tire_code: int, tire_model) -> float:
     the largest static load (room for load transfer). The wheel-spin modes are integrated
     exponentially and set no step limit (docs/models.md)."""
     fz = 2.0 * float(vehicle.static_wheel_loads.max())
-    if tire_code == TIRE_LINEAR:
+    if tire_code in (TIRE_LINEAR, TIRE_LINEAR_FIXED):
         cy = 2.0 * vehicle.cornering_stiffnesses
     else:
         cy = np.full(N_CORNERS, tire_model.cornering_stiffness(fz))
@@ -128,9 +131,41 @@ def _log_decimation(log) -> int:
     raise ValueError(f"log = {log!r} is not valid; use 'full', 'metrics' or an int >= 1")
 
 
+_INITIAL_KEYS = ("speed", "lateral_velocity", "yaw_rate",
+                 *[f"omega_{c}" for c in CORNERS], *[f"kappa_{c}" for c in CORNERS])
+"""Keys of ``simulate(initial=...)``."""
+
+
+def _initial_wheels(model, x, p, ini) -> None:
+    """Apply ``omega_<corner>`` (rad/s) or ``kappa_<corner>`` (slip ratio, eq. 28, in [-1, 1)) of
+    ``initial`` to the free-rolling initial wheel spins of x, in place."""
+    if model == "7dof-v":
+        bad = [k for k in ini if k.startswith(("omega_", "kappa_"))]
+        if bad:
+            raise ValueError(f"initial {bad}: the 7dof-v model has no wheel spins")
+        return
+    io = OMEGA if model == "14dof" else H_OMEGA
+    for i, c in enumerate(CORNERS):
+        if f"omega_{c}" in ini and f"kappa_{c}" in ini:
+            raise ValueError(f"initial: give omega_{c} or kappa_{c}, not both")
+        if f"omega_{c}" in ini:
+            w = float(ini[f"omega_{c}"])
+            if not (math.isfinite(w) and abs(w) <= 1000.0):
+                raise ValueError(f"initial omega_{c} = {w!r} rad/s is out of range; allowed "
+                                 "[-1000, 1000] rad/s")
+            x[io + i] = w
+        elif f"kappa_{c}" in ini:
+            k = float(ini[f"kappa_{c}"])
+            if not (math.isfinite(k) and -1.0 <= k < 1.0):
+                raise ValueError(f"initial kappa_{c} = {k!r} is out of range; allowed [-1, 1)")
+            # free rolling gives R omega = u_w; kappa = (R omega - u_w) / max(|R omega|, |u_w|)
+            x[io + i] *= 1.0 / (1.0 - k) if k >= 0.0 else 1.0 + k
+
+
 def _initial_states(model, P, tcode, tc, maneuver, inits) -> tuple[np.ndarray, list]:
     """Initial state per run (static equilibrium, the maneuver's or ``initial``'s speed, lateral
-    velocity and yaw rate) and the initial speeds."""
+    velocity and yaw rate, free-rolling wheels unless ``omega_<corner>`` or ``kappa_<corner>``
+    is given) and the initial speeds."""
     X0 = np.empty((len(inits), _NX[model]))
     speeds = []
     for b, ini in enumerate(inits):
@@ -147,6 +182,7 @@ def _initial_states(model, P, tcode, tc, maneuver, inits) -> tuple[np.ndarray, l
                               lateral_velocity=float(ini.get("lateral_velocity",
                                                              maneuver.lateral_velocity)),
                               yaw_rate=float(ini.get("yaw_rate", maneuver.yaw_rate)))
+        _initial_wheels(model, X0[b], P[b], ini)
     return X0, speeds
 
 
@@ -189,7 +225,8 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         Sample period, s: signals are logged and controllers sampled every ``dt`` (0, 0.05].
     initial : dict or list of dict, optional
         Initial ``speed`` (m/s), ``lateral_velocity`` (m/s), ``yaw_rate`` (rad/s) overriding the
-        maneuver's; a list makes a batch of initial states.
+        maneuver's, and per corner the wheel spin ``omega_fl`` ... (rad/s) or slip ratio
+        ``kappa_fl`` ... (eq. 28; free rolling otherwise); a list makes a batch.
     log : "full" | int | "metrics"
         What to keep: every sample, every n-th sample (an int n >= 1), or only the per-run
         metrics (``res.metrics``: maxima, final values, RMS sideslip), which keeps memory bounded
@@ -233,10 +270,10 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
             raise TypeError(f"vehicle must be a fullcar Vehicle, got {type(v).__name__}")
     inits = initial if isinstance(initial, (list, tuple)) else [initial or {}]
     for ini in inits:
-        unknown = set(ini) - {"speed", "lateral_velocity", "yaw_rate"}
+        unknown = set(ini) - set(_INITIAL_KEYS)
         if unknown:
-            raise ValueError(f"unknown initial keys {sorted(unknown)}; valid: speed, "
-                             "lateral_velocity, yaw_rate")
+            raise ValueError(f"unknown initial keys {sorted(unknown)}; valid: "
+                             f"{', '.join(_INITIAL_KEYS)}")
     nb = max(len(vehicles), len(inits))
     if len(vehicles) not in (1, nb) or len(inits) not in (1, nb):
         raise ValueError("vehicle and initial lists must have the same length (or length 1)")

@@ -1,14 +1,27 @@
-"""Tire models: linear (eqs. 26-27), Pacejka '89 (eqs. 35-42), combined slip (eqs. 43-46)."""
+"""Tire models: linear (eqs. 26-27, with or without the load scaling), Pacejka '89 (eqs. 35-42),
+combined slip (eqs. 43-46)."""
 
 from .kernels import TIRE_COMBINED
 from .kernels import TIRE_LINEAR
+from .kernels import TIRE_LINEAR_FIXED
 from .kernels import TIRE_PACEJKA
 from .models import LinearTire
 from .models import Pacejka89
 from .models import load_pacejka_coefficients
 
-TIRE_MODELS = {"linear": TIRE_LINEAR, "pacejka": TIRE_PACEJKA, "combined": TIRE_COMBINED}
-"""Tire model names accepted by :func:`fullcar.simulate` and their kernel codes."""
+TIRE_MODELS = {"linear": TIRE_LINEAR, "linear-fixed": TIRE_LINEAR_FIXED,
+               "pacejka": TIRE_PACEJKA, "combined": TIRE_COMBINED}
+"""Tire model names accepted by :func:`fullcar.simulate` and their kernel codes: ``linear`` is
+the thesis's eqs. (26)-(27), stiffness scaled by F_z / F_z,static; ``linear-fixed`` keeps the
+stiffness at its static value whatever the load (zero force in the air), as most linear
+reference models do."""
+
+TIRE_DOCS = {
+    "linear": "linear, stiffness scaled by Fz / Fz,static (eqs. 26-27)",
+    "linear-fixed": "linear, stiffness independent of the load",
+    "pacejka": "Pacejka '89, pure slip in each direction (eqs. 35-42)",
+    "combined": "Pacejka '89 with combined slip (eqs. 43-46)",
+}
 
 
 def resolve_tire(tire) -> tuple[str, int, Pacejka89]:
@@ -30,5 +43,5 @@ def resolve_tire(tire) -> tuple[str, int, Pacejka89]:
                     f"got {type(tire).__name__}")
 
 
-__all__ = ["TIRE_MODELS", "LinearTire", "Pacejka89", "load_pacejka_coefficients",
+__all__ = ["TIRE_DOCS", "TIRE_MODELS", "LinearTire", "Pacejka89", "load_pacejka_coefficients",
            "resolve_tire"]

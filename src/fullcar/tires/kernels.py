@@ -44,9 +44,10 @@ PERCENT = 100.0  # slip ratio -> percent
 DEG = 180.0 / math.pi  # rad -> deg
 
 # tire model codes used by the vehicle models --------------------------------------------------
-TIRE_LINEAR = 0
+TIRE_LINEAR = 0  # eqs. (26)-(27): stiffness scaled by F_z / F_z,static
 TIRE_PACEJKA = 1
 TIRE_COMBINED = 2
+TIRE_LINEAR_FIXED = 3  # stiffness independent of the load (zero force in the air)
 
 
 @njit(cache=True, inline="always")
@@ -213,9 +214,11 @@ def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want
     (N/rad) the linear tire's stiffnesses; tc the coefficient vector (layout ``PX_*``, ``PY_*``).
     """
     kappa, alpha, phix, phiy = slips
-    if code == TIRE_LINEAR:
-        fx, fy = linear_forces(fz, fz_static, kappa, alpha, c_t, c_a)
-        dfx = mu * fz / fz_static * c_t if (want and fz > 0.0) else 0.0
+    if code == TIRE_LINEAR or code == TIRE_LINEAR_FIXED:
+        # the fixed-stiffness tire is the load-scaled one at its static load while it touches
+        load = fz if code == TIRE_LINEAR else (fz_static if fz > 0.0 else 0.0)
+        fx, fy = linear_forces(load, fz_static, kappa, alpha, c_t, c_a)
+        dfx = mu * load / fz_static * c_t if (want and load > 0.0) else 0.0
         return mu * fx, mu * fy, dfx
     if code == TIRE_PACEJKA:
         fx, dfx = pacejka_fx_slope(fz, kappa, mu, tc, want)

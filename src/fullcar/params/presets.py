@@ -1,0 +1,87 @@
+"""Vehicles from files and presets: TOML documents to validated :class:`Vehicle` objects, every bad
+value reported with the source and the field."""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from .fields import ParameterError
+from .fields import check_value
+from .vehicles import Vehicle
+
+
+def _param_fields() -> dict[str, dataclasses.Field]:
+    return {f.name: f for f in dataclasses.fields(Vehicle) if "unit" in f.metadata}
+
+
+def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
+    """Build a :class:`Vehicle` from a parsed TOML document (``name``, ``description``,
+    ``[vehicle]`` table). Unknown, missing, mistyped, non-finite or out-of-range values raise
+    :class:`ParameterError` naming ``source`` and the field."""
+    top_allowed = {"name", "description", "vehicle"}
+    for k in data:
+        if k not in top_allowed:
+            raise ParameterError(f"{source}: unknown key '{k}'; allowed: {sorted(top_allowed)}")
+    table = data.get("vehicle")
+    if not isinstance(table, dict):
+        raise ParameterError(f"{source}: missing table [vehicle]")
+    fields = _param_fields()
+    for k in table:
+        if k not in fields:
+            raise ParameterError(
+                f"{source}: unknown key '{k}' in [vehicle]; valid keys: {', '.join(fields)}"
+            )
+    kwargs: dict = {}
+    for name, f in fields.items():
+        if name not in table:
+            if f.default is dataclasses.MISSING and not f.metadata.get("optional"):
+                raise ParameterError(
+                    f"{source}: missing required key '{name}' ({f.metadata['doc']}, "
+                    f"{f.metadata['unit']})"
+                )
+            continue
+        kwargs[name] = check_value(source, name, table[name], f.metadata)
+    for key in ("name", "description"):
+        if key in data:
+            if not isinstance(data[key], str):
+                raise ParameterError(f"{source}: '{key}' must be a string, got {data[key]!r}")
+            kwargs[key] = data[key]
+    try:
+        return Vehicle(**kwargs)
+    except ParameterError as e:
+        raise ParameterError(f"{source}: {e}") from None
+
+
+def load_vehicle(path: str | Path) -> Vehicle:
+    """Read a vehicle TOML file; every bad value is reported with the file and field name."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"vehicle file not found: {p}")
+    try:
+        data = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise ParameterError(f"{p}: not valid TOML: {e}") from None
+    return vehicle_from_dict(data, source=str(p))
+
+
+PRESETS = ("oversteer", "understeer", "neutral")
+"""Names of the shipped presets (thesis Table 4.1, with the thesis's names)."""
+
+
+def vehicle(name: str = "neutral", **overrides: float) -> Vehicle:
+    """A shipped preset by name (``oversteer``, ``understeer``, ``neutral``), or a TOML path.
+
+    Keyword overrides replace fields, e.g. ``vehicle("neutral", friction=0.5)``.
+    """
+    if name in PRESETS:
+        text = resources.files("fullcar.params").joinpath(f"presets/{name}.toml").read_text()
+        v = vehicle_from_dict(tomllib.loads(text), source=f"preset '{name}'")
+    elif Path(name).suffix == ".toml" or Path(name).is_file():
+        v = load_vehicle(name)
+    else:
+        raise ValueError(f"unknown vehicle '{name}'; valid presets: {', '.join(PRESETS)} "
+                         "or a path to a .toml file")
+    return dataclasses.replace(v, **overrides) if overrides else v
