@@ -149,7 +149,10 @@ def test_steady_curve_evens_loads(neutral):
     ({"weights": {"roll_track": -1.0}}, r"'roll_track' = -1"),
     ({"weights": {"comfort": 1.0}}, r"unknown AMC weights"),
     ({"preview_time": -0.1}, r"preview_time"),
-    ({"roll_limit_deg": 0.0}, r"roll_limit_deg"),
+    ({"attitude_limits_deg": (0.0, 10.0)}, r"roll limit"),
+    ({"attitude_limits_deg": 20.0}, r"attitude_limits_deg = 20.0 must be two numbers"),
+    ({"moment_estimate": "psychic"}, r"unknown moment_estimate 'psychic'"),
+    ({"attitude_rate_deg_s": -1.0}, r"attitude_rate_deg_s = -1.0"),
     ({"max_force": 0.0}, r"max_force"),
     ({"preview": "psychic"}, r"unknown preview"),
 ])
@@ -193,9 +196,10 @@ def test_feedforward_recursion_equals_the_preview_sum(neutral, preview_time):
 
 
 def test_preview_tables_from_logged_moments(neutral):
-    """The compiled deterministic tables equal an independent NumPy construction: moments
-    interpolated from a pass logged every 4th sample (held after the last valid one), smoothed
-    forward and backward by the 2 Hz low-pass, desired attitude by eq. (80), road velocities."""
+    """The compiled deterministic tables equal an independent NumPy construction: the moment
+    estimate from a pass logged every 4th sample, interpolated (held after the last valid one),
+    smoothed forward and backward by the 2 Hz low-pass, desired attitude by eq. (80), road
+    velocities."""
     from fullcar.layouts import signals as S
 
     amc = AMC(neutral)
@@ -203,17 +207,31 @@ def test_preview_tables_from_logged_moments(neutral):
     rng = np.random.default_rng(7)
     nrec = (n - 1) // dec + 1
     out = rng.normal(size=(2, nrec, S.N_SIG)) * 2000.0
+    out[:, :, S.INDEX["roll_moment"]] *= 4.0
+    out[:, :, S.INDEX["ay"]] = rng.normal(size=(2, nrec)) * 6.0
     n_valid = np.array([n, 203.0])  # the second run stopped early at sample 202
     road = rng.normal(size=(n, 4)) * 0.01
     Z = amc.preview_tables(out, n_valid, [0, 1], dt=dt, dec=dec, road_velocity=road)
     alpha = amc.filter_alpha(dt)
+    # the 'checked' moment estimate: u r (from the logged centripetal moment) where it agrees in
+    # sign with the measured a_y and is smaller, a_y otherwise; both bounded by mu g
+    mhr = neutral.sprung_mass * neutral.cg_to_roll_axis
+    a_c = out[:, :, S.INDEX["roll_moment"]] / mhr
+    a_y = out[:, :, S.INDEX["ay"]]
+    a = np.where(a_c * a_y <= 0, a_y, np.where(np.abs(a_c) < np.abs(a_y), a_c, a_y))
+    amax = neutral.friction * neutral.gravity
+    est = {"roll_moment": mhr * np.clip(a, -amax, amax),
+           "pitch_moment": np.clip(out[:, :, S.INDEX["pitch_moment"]],
+                                   -neutral.sprung_mass * neutral.cg_to_pitch_axis * amax,
+                                   neutral.sprung_mass * neutral.cg_to_pitch_axis * amax)}
+    assert (np.abs(a) > amax).any() and (a_c * a_y < 0).any()
     for q in range(2):
         m = (int(n_valid[q]) - 1) // dec + 1
         t_rec = np.arange(m) * dec * dt
         t = np.arange(n) * dt
         want = []
         for name in ("roll_moment", "pitch_moment"):
-            y = np.interp(t, t_rec, out[q, :m, S.INDEX[name]])
+            y = np.interp(t, t_rec, est[name][q, :m])
             for k in range(1, n):
                 y[k] = y[k - 1] + alpha * (y[k] - y[k - 1])
             for k in range(n - 2, -1, -1):
@@ -266,3 +284,96 @@ def test_rate_preview_clips_the_extrapolated_attitude(neutral, preview_time):
             want = float(F[:, i, Z_THETA + c] @ vals)
             got = amc_rate_attitude_ff(cp, i, c, z, rate)
             assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * np.abs(F).max())
+
+
+def test_preview_control_equals_a_dense_finite_horizon_lq_solution(neutral):
+    """The AMC's first control with a known future, u_0 = K1 x_0 + K3 w_0 + sum_j F_j z_(1+j) +
+    F_tail z_Np, equals the first input of the finite-horizon quadratic program of eq. (72) over
+    the linear model of eq. (69) (disturbances and targets known for the 0.3 s window and held
+    after it, 1,500 steps, terminal cost from the Riccati solution), solved directly as one
+    sparse KKT system: no Riccati recursion, no preview sum (1e-4 of the largest input)."""
+    import scipy.linalg as sla
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    from fullcar.control.amc import cost_matrices
+    from fullcar.control.amc import discretize
+    from fullcar.control.amc import uncontrollable_directions
+    from fullcar.layouts.plant import L_PITCH
+    from fullcar.layouts.plant import L_ROLL
+    from fullcar.models.vertical7 import linear_matrices
+
+    amc = AMC(neutral)
+    dt = 0.005
+    d = amc.design(dt)
+    npv = d["np"]
+    A, B, D = linear_matrices(neutral)
+    A1, B1, D1 = discretize(A, B, D, dt)
+    Q, R, N1, N2, M1, _ = cost_matrices(A, B, D, amc.weights.rho())
+    Qt = np.zeros((17, 2))
+    Qt[L_PITCH, 0] = amc.weights.pitch_track
+    Qt[L_ROLL, 1] = amc.weights.roll_track
+    T = sla.null_space(uncontrollable_directions(neutral))  # the controllable subspace
+    A1, B1, D1, Q, N1, N2, Qt = (T.T @ A1 @ T, T.T @ B1, T.T @ D1, T.T @ Q @ T, T.T @ N1,
+                                 T.T @ N2, T.T @ Qt)
+    n, m = A1.shape[0], B1.shape[1]
+    rng = np.random.default_rng(2)
+    xc0 = rng.normal(size=n) * 0.01
+    z = rng.normal(size=(npv + 1, 8)) * np.array([0.05] * 4 + [2000.0, 800.0, 0.05, 0.2])
+    N = 1500
+    zk = np.vstack([z, np.repeat(z[-1:], N - npv - 1, axis=0)])  # held after the window
+    P = T.T @ d["P"] @ T if d["P"].shape[0] == 17 else d["P"]
+    # unknowns y = [u_0..u_{N-1}, x_1..x_N]; cost 1/2 y'Hy + g'y; constraints E y = c
+    nu, nx = m * N, n * N
+    H = sp.lil_matrix((nu + nx, nu + nx))
+    g = np.zeros(nu + nx)
+    for k in range(N):
+        iu = slice(m * k, m * (k + 1))
+        H[iu, iu] = 2 * R
+        w, xd = zk[k, :6], zk[k, 6:]
+        g[iu] += 2 * M1.T @ w
+        if k == 0:
+            g[iu] += 2 * N1.T @ xc0
+        else:
+            ix = slice(nu + n * (k - 1), nu + n * k)
+            H[ix, ix] = 2 * Q
+            H[ix, iu] = 2 * N1
+            H[iu, ix] = 2 * N1.T
+            g[ix] += 2 * (N2 @ w - Qt @ xd)
+    ix = slice(nu + n * (N - 1), nu + n * N)
+    H[ix, ix] = 2 * P
+    E = sp.lil_matrix((nx, nu + nx))
+    c = np.zeros(nx)
+    for k in range(N):
+        r_ = slice(n * k, n * (k + 1))
+        E[r_, nu + n * k : nu + n * (k + 1)] = np.eye(n)
+        E[r_, m * k : m * (k + 1)] = -B1
+        if k > 0:
+            E[r_, nu + n * (k - 1) : nu + n * k] = -A1
+        c[r_] = D1 @ zk[k, :6] + (A1 @ xc0 if k == 0 else 0.0)
+    kkt = sp.bmat([[H.tocsr(), E.T.tocsr()], [E.tocsr(), None]], format="csc")
+    sol = spla.spsolve(kkt, np.concatenate([-g, c]))
+    u_qp = sol[:m]
+    x0 = T @ xc0
+    F = d["F"]
+    u_law = d["K1"] @ x0 + d["K3"] @ z[0, :6] + sum(F[j] @ z[1 + j] for j in range(npv)) \
+        + F[npv] @ z[npv]
+    assert np.abs(u_law - u_qp).max() <= 1e-4 * np.abs(u_qp).max()
+
+
+def test_amc_from_the_slide_corners_stays_inside_the_roll_limit(oversteer):
+    """From the corners of the stability grid where the car slides against its yaw, (+25 deg/s,
+    +8 m/s) and the mirror, the default AMC (checked moment estimate) tilts against the true
+    lateral load and stays inside the 25 deg roll limit on both tires; the thesis's centripetal
+    estimate has the wrong sign there and rolls the body over the limit."""
+    m = M.straight(speed_kph=50, duration=2.5)
+    lim = fullcar.Limits(liftoff_time=10.0)
+    for sign in (1.0, -1.0):
+        ini = {"yaw_rate": sign * math.radians(25.0), "lateral_velocity": sign * 8.0}
+        for tire in ("pacejka", "combined"):
+            for control in ("amc", "esc+amc"):
+                r = fullcar.simulate(oversteer, m, tire=tire, control=control, initial=ini,
+                                     limits=lim)
+                assert r.ok and np.abs(r["roll"]).max() < math.radians(20.5), (control, tire)
+        t = fullcar.simulate(oversteer, m, control="amc-thesis", initial=ini, limits=lim)
+        assert [e.kind for e in t.events] == ["roll_limit"]

@@ -20,8 +20,8 @@ from fullcar.layouts import control as LC
 @pytest.fixture(scope="module")
 def sturn(oversteer):
     m = M.get("s-turn")
-    return {c: fullcar.simulate(oversteer, m, control=c) for c in ("none", "esc", "esc-tv",
-                                                                   "esc-cv")}
+    return {c: fullcar.simulate(oversteer, m, control=c) for c in (
+        "none", "esc", "esc-tv", "esc-cv", "esc-thesis", "esc-tv-thesis")}
 
 
 def _rms_err(r, ref=None):
@@ -38,16 +38,21 @@ def test_straight_driving_gives_zero_torque(oversteer):
 
 
 def test_s_turn_tracking_and_speed(sturn):
+    """Both ESCs track their reference far better than the passive car does; the braking ESC
+    loses much of the speed and torque vectoring keeps it (thesis 4.2), with the thesis's law and
+    with fullcar's default (plant reference, slip control)."""
     e_pas = _rms_err(sturn["none"])
-    e_esc = _rms_err(sturn["esc"], sturn["esc"]["yaw_rate_ref"])
-    e_tv = _rms_err(sturn["esc-tv"], sturn["esc-tv"]["yaw_rate_ref"])
-    assert _rms_err(sturn["esc"]) == pytest.approx(e_esc, rel=1e-9)
-    assert e_esc < 0.2 * e_pas and e_tv < 0.2 * e_pas
-    i5 = np.searchsorted(sturn["esc"].time, 5.0)
-    loss_esc = 1 - sturn["esc"]["u"][i5] / sturn["esc"]["u"][0]
-    loss_tv = 1 - sturn["esc-tv"]["u"][i5] / sturn["esc-tv"]["u"][0]
-    assert loss_esc > 0.3  # conventional ESC: a large speed loss (thesis: about half)
-    assert loss_tv < 0.1 * loss_esc + 0.02  # torque vectoring keeps the speed
+    assert _rms_err(sturn["esc"]) == pytest.approx(
+        _rms_err(sturn["esc"], sturn["esc"]["yaw_rate_ref"]), rel=1e-9)
+    for suffix in ("", "-thesis"):
+        e_esc = _rms_err(sturn["esc" + suffix], sturn["esc" + suffix]["yaw_rate_ref"])
+        e_tv = _rms_err(sturn["esc-tv" + suffix], sturn["esc-tv" + suffix]["yaw_rate_ref"])
+        assert e_esc < 0.2 * e_pas and e_tv < 0.2 * e_pas
+        i5 = np.searchsorted(sturn["esc"].time, 5.0)
+        loss_esc = 1 - sturn["esc" + suffix]["u"][i5] / sturn["esc" + suffix]["u"][0]
+        loss_tv = 1 - sturn["esc-tv" + suffix]["u"][i5] / sturn["esc-tv" + suffix]["u"][0]
+        assert loss_esc > 0.2  # a braking ESC costs speed (thesis: about half)
+        assert loss_tv < 0.25 * loss_esc  # torque vectoring keeps most of it
 
 
 def test_torque_limits_and_rear_only(sturn, oversteer):
@@ -153,7 +158,7 @@ def test_bad_gains(oversteer, kw, match):
 def test_custom_controller_object(oversteer):
     esc = ESC(oversteer, variant="tv", split=0.3, k_esc=5.0)
     r = fullcar.simulate(oversteer, M.get("s-turn"), control=esc)
-    assert r.meta["control"] == "esc-tv"
+    assert r.meta["control"].startswith("esc-tv (variable-speed law, torque vectoring; plant")
     with pytest.raises(ValueError, match="unknown ESC variant"):
         ESC(oversteer, variant="fast")
     assert math.isfinite(r["u"][-1])

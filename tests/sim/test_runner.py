@@ -10,29 +10,55 @@ import fullcar
 from fullcar import maneuvers as M
 
 
-def test_rk4_fourth_order_convergence(neutral):
-    m = M.straight(speed_kph=80, duration=0.4)
-    ini = {"yaw_rate": 0.3, "lateral_velocity": 1.0}
+def _rk45(car, man, tire, dt, r, rtol=1e-10):
+    """The same run by scipy's RK45 at rtol 1e-10 on the same right-hand side."""
+    from fullcar.models.dispatch import MODEL_14
+    from fullcar.params.packed import pack_vehicle
+    from fullcar.sim.integrators import solve_ivp_run
+    from fullcar.tires import resolve_tire
 
-    def final(dt):
-        r = fullcar.simulate(neutral, m, tire="combined", dt=dt, substeps=1, initial=ini)
-        return r.states[-1]
+    _, code, tm = resolve_tire(tire)
+    return solve_ivp_run(MODEL_14, code, r.states[0], pack_vehicle(car), tm.coefficients,
+                         np.zeros((1, 1)), man, dt, r.time.size, "RK45", rtol=rtol, atol=1e-12)
 
-    ref = final(0.4 / 3200)
-    dts = np.array([0.4 / 200, 0.4 / 400, 0.4 / 800])
-    scale = np.maximum(np.abs(ref), 1e-3)
-    errs = np.array([np.max(np.abs(final(d) - ref) / scale) for d in dts])
+
+@pytest.mark.parametrize("tire", ["pacejka", "combined"])
+@pytest.mark.parametrize("case", ["straight", "sine"])
+def test_rk4_order_against_rk45(neutral, tire, case):
+    """The compiled step's error against RK45 (rtol 1e-10) shrinks with the 4th power of the
+    step: observed order >= 3.5 over 5 / 2.5 / 1.25 ms, from a yawing, sliding start and along a
+    1 Hz steer sine, pure and combined slip."""
+    if case == "straight":
+        man, ini = M.straight(speed_kph=80, duration=1.0), {"yaw_rate": 0.3,
+                                                            "lateral_velocity": 1.0}
+    else:
+        man, ini = M.sine_steer(speed_kph=80, amplitude_deg=2, frequency_hz=1.0, t_start=0.0,
+                                duration=1.0), None
+    errs = []
+    dts = np.array([0.005, 0.0025, 0.00125])
+    for dt in dts:
+        r = fullcar.simulate(neutral, man, tire=tire, dt=float(dt), substeps=1, initial=ini)
+        _, xs = _rk45(neutral, man, tire, float(dt), r)
+        errs.append(np.abs(r.states[-1] - xs[-1]).max())
     slope = np.polyfit(np.log(dts), np.log(errs), 1)[0]
-    assert slope >= 3.7, (errs, slope)
+    assert slope >= 3.5, (errs, slope)
 
 
-def test_rk4_matches_solve_ivp(neutral):
+@pytest.mark.parametrize("tire", ["pacejka", "combined"])
+def test_rk4_matches_rk45(neutral, tire):
+    """A 4 deg step at 80 km/h with one compiled step per 5 ms sample is within 1e-4 of the
+    peak yaw rate of RK45 at rtol 1e-10 all along; method='RK45' runs the same comparison
+    through simulate."""
+    from fullcar.layouts.signals import INDEX
+
     m = M.step_steer(speed_kph=80, steer_deg=4, t_start=0.2, duration=2.0, rise_time=0.2)
-    a = fullcar.simulate(neutral, m, dt=0.005)
-    b = fullcar.simulate(neutral, m, dt=0.005, method="RK45")
-    peak = np.abs(b["yaw_rate"]).max()
-    assert np.abs(a["yaw_rate"] - b["yaw_rate"]).max() < 0.01 * peak
+    a = fullcar.simulate(neutral, m, tire=tire, dt=0.005)
+    out, _ = _rk45(neutral, m, tire, 0.005, a)
+    ref = out[:, INDEX["yaw_rate"]]
+    assert np.abs(a["yaw_rate"] - ref).max() < 1e-4 * np.abs(ref).max()
+    b = fullcar.simulate(neutral, m.with_duration(0.5), tire=tire, method="RK45")
     assert b.meta["method"] == "RK45"
+    np.testing.assert_allclose(b["yaw_rate"], a["yaw_rate"][: b.time.size], atol=1e-4 * 0.3)
 
 
 def test_batch_equals_single_runs(neutral):

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
@@ -16,18 +15,14 @@ from ..layouts.control import N_Z
 from ..layouts.control import Z_PHI
 from ..layouts.control import Z_THETA
 from ..layouts.plant import L_PITCH
-from ..layouts.plant import L_PITCH_RATE
 from ..layouts.plant import L_ROLL
-from ..layouts.plant import L_ROLL_RATE
-from ..layouts.plant import L_ZC_DOT
-from ..layouts.plant import L_ZS
-from ..layouts.plant import L_ZT
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import N_STATE_7V
 from ..models.vertical7 import linear_matrices
-from ..params.fields import param
-from ..params.fields import validate_dataclass
-from ..units import STANDARD_GRAVITY
+from .amc_design import AMCWeights
+from .amc_design import cost_matrices
+from .amc_design import discretize
+from .amc_design import uncontrollable_directions
 from .amc_kernels import AMC_DETERMINISTIC
 from .amc_kernels import AMC_HOLD
 from .amc_kernels import AMC_RATE
@@ -37,88 +32,15 @@ from .preview_kernels import amc_preview_tables
 from .preview_kernels import lowpass_zero_lag
 
 PREVIEW_MODES = {"deterministic": AMC_DETERMINISTIC, "rate": AMC_RATE, "hold": AMC_HOLD}
+MOMENT_ESTIMATES = {"centripetal": 0, "acceleration": 1, "checked": 2}
+"""The disturbance roll moment of eq. (71), h_r m a with a: ``centripetal`` u r (the thesis's
+reading; in a slide it has the wrong sign), ``acceleration`` the measured lateral acceleration
+(it feeds the body's reaction to its own tilting back: a roll limit cycle near eq. (80)'s
+saturation with the extrapolated preview), ``checked`` u r where it agrees in sign with the
+measured acceleration and is the smaller of the two, the measured acceleration otherwise (the
+default); all bounded by mu g (docs/amc.md)."""
 """Preview information (section 3.2.2): future disturbances known (from a first pass of the same
 maneuver, iterated), the current rate of change extrapolated, or the current value held."""
-
-
-@dataclass(frozen=True, kw_only=True)
-class AMCWeights:
-    """Weights of the performance index, eq. (72) (SI; defaults tuned in docs/amc.md)."""
-
-    heave_acc: float = param(1.0, unit="1/(m/s^2)^2", doc="rho_1: heave acceleration", lo=0)
-    pitch_acc: float = param(1.0, unit="1/(rad/s^2)^2", doc="rho_2: pitch acceleration", lo=0)
-    roll_acc: float = param(1.0, unit="1/(rad/s^2)^2", doc="rho_3: roll acceleration", lo=0)
-    susp_travel: float = param(1e3, unit="1/m^2", doc="rho_4..7: suspension travel", lo=0)
-    pitch_track: float = param(1e5, unit="1/rad^2", doc="rho_8: pitch tracking error", lo=0)
-    roll_track: float = param(1e5, unit="1/rad^2", doc="rho_9: roll tracking error", lo=0)
-    tire_defl: float = param(1e5, unit="1/m^2", doc="rho_10..13: tire deflection", lo=0)
-    force: float = param(1e-5, unit="1/N^2", doc="rho_14..17: control force", lo=0)
-
-    def __post_init__(self) -> None:
-        validate_dataclass(self, "AMC weights")
-
-    def rho(self) -> np.ndarray:
-        """rho_1 .. rho_17 of eq. (72), shape (17,)."""
-        return np.array([self.heave_acc, self.pitch_acc, self.roll_acc]
-                        + [self.susp_travel] * 4 + [self.pitch_track, self.roll_track]
-                        + [self.tire_defl] * 4 + [self.force] * 4)
-
-
-def cost_matrices(A, B, D, rho):
-    """Q, R, N1, N2, M1, M2 of Appendix C from rho_1..17 (eq. 72 expanded).
-
-    The accelerations are rows 1, 4, 5 of the continuous model (heave, pitch, roll):
-    acc = A_r x + B_r u + D_r w. In x (not x_d - x) the stage cost is
-    x'Qx + u'Ru + w'M2w + 2x'N1u + 2x'N2w + 2w'M1u - 2 x_d' Q_t x + x_d' Q_t x_d.
-    """
-    rows = [L_ZC_DOT, L_PITCH_RATE, L_ROLL_RATE]
-    W = np.diag(rho[:3])
-    Ar, Br, Dr = A[rows], B[rows], D[rows]
-    Q = Ar.T @ W @ Ar
-    for i in range(4):
-        Q[L_ZS + i, L_ZS + i] += rho[3 + i]
-        Q[L_ZT + i, L_ZT + i] += rho[9 + i]
-    Q[L_PITCH, L_PITCH] += rho[7]
-    Q[L_ROLL, L_ROLL] += rho[8]
-    R = Br.T @ W @ Br + np.diag(rho[13:17])  # rho_14..17: the control forces
-    N1 = Ar.T @ W @ Br
-    N2 = Ar.T @ W @ Dr
-    M1 = Dr.T @ W @ Br
-    M2 = Dr.T @ W @ Dr
-    return Q, R, N1, N2, M1, M2
-
-
-def discretize(A, B, D, dt, method="euler"):
-    """A1, B1, D1 of eq. (69): ``euler`` (A1 = I + A dt, B1 = B dt, D1 = D dt, as the thesis) or
-    ``zoh`` (exact zero-order hold via the matrix exponential)."""
-    n = A.shape[0]
-    if method == "euler":
-        return np.eye(n) + A * dt, B * dt, D * dt
-    if method == "zoh":
-        m = B.shape[1] + D.shape[1]
-        big = np.zeros((n + m, n + m))
-        big[:n, :n] = A
-        big[:n, n:] = np.hstack([B, D])
-        e = sla.expm(big * dt)
-        return e[:n, :n], e[:n, n : n + B.shape[1]], e[:n, n + B.shape[1] :]
-    raise ValueError(f"unknown discretization '{method}'; valid: euler, zoh")
-
-
-def uncontrollable_directions(vehicle) -> np.ndarray:
-    """Row vectors L (3, 17) of the conserved quantities of the linear model: with
-    q_i = z_si + z_ti + y_i phi - x_i theta = z_oi - z_c, the differences q_fl - q_j change only
-    with the road (L A = 0, L B = 0). They are the model's three uncontrollable modes (eigenvalue 0
-    in continuous time, 1 after discretisation: the road's warp and its height relative to the
-    body), so the Riccati equation is solved on the 14-dimensional controllable subspace
-    L x = 0 (docs/amc.md)."""
-    xi, yi = vehicle.corner_x, vehicle.corner_y
-    q = np.zeros((N_CORNERS, N_STATE_7V))
-    for i in range(N_CORNERS):
-        q[i, L_ZS + i] = 1.0
-        q[i, L_ZT + i] = 1.0
-        q[i, L_ROLL] = yi[i]
-        q[i, L_PITCH] = -xi[i]
-    return q[0] - q[1:]
 
 
 _DESIGNS: dict = {}
@@ -138,8 +60,8 @@ class AMC:
     preview : "deterministic" | "rate" | "hold"
     preview_time : float
         Preview window, s (0.3 s as the thesis); 0 means no preview.
-    roll_limit_deg, pitch_limit_deg : float
-        Limits of the desired roll and pitch (20 and 10 deg, section 3.2.1).
+    attitude_limits_deg : (float, float)
+        Limits of the desired roll and pitch, deg (20 and 10, section 3.2.1).
     max_force : float, optional
         Actuator force limit per corner, N (default: the vehicle's ``max_active_force``).
     discretization : "euler" | "zoh"
@@ -152,6 +74,11 @@ class AMC:
         Cut-off of the first-order low-pass on the measured disturbance moments (the moment
         estimate fed to eq. 80 and to the preview), Hz; the deterministic preview table is
         smoothed forward and backward with the same filter (no lag).
+    moment_estimate : "checked" | "acceleration" | "centripetal"
+        How eq. (71)'s roll moment is estimated (:data:`MOMENT_ESTIMATES`).
+    attitude_rate_deg_s : float
+        Largest rate of the desired attitude of eq. (80), deg/s; 0 (default) leaves it unshaped
+        (the measured effect of shaping is in docs/amc.md).
     tolerance : float
         Deterministic preview: stop iterating when the RMS change of the previewed disturbance
         moments between passes is below this fraction of their peak (passes are under-relaxed
@@ -159,10 +86,10 @@ class AMC:
     """
 
     def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
-                 preview_time: float = 0.3, roll_limit_deg: float = 20.0,
-                 pitch_limit_deg: float = 10.0, max_force: float | None = None,
-                 discretization: str = "euler", iterations: int = 1, tolerance: float = 0.02,
-                 moment_filter_hz: float = 2.0):
+                 preview_time: float = 0.3, attitude_limits_deg=(20.0, 10.0),
+                 max_force: float | None = None, discretization: str = "euler",
+                 iterations: int = 1, tolerance: float = 0.02, moment_filter_hz: float = 2.0,
+                 moment_estimate: str = "checked", attitude_rate_deg_s: float = 0.0):
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
             if unknown:
@@ -172,8 +99,21 @@ class AMC:
         self.weights = weights or AMCWeights()
         if preview not in PREVIEW_MODES:
             raise ValueError(f"unknown preview '{preview}'; valid: {', '.join(PREVIEW_MODES)}")
-        for name, val, hi in (("roll_limit_deg", roll_limit_deg, 90.0),
-                              ("pitch_limit_deg", pitch_limit_deg, 90.0)):
+        try:
+            roll_limit_deg, pitch_limit_deg = (float(a) for a in attitude_limits_deg)
+        except (TypeError, ValueError):
+            raise ValueError(f"AMC: attitude_limits_deg = {attitude_limits_deg!r} must be two "
+                             "numbers (roll, pitch) in deg") from None
+        if moment_estimate not in MOMENT_ESTIMATES:
+            raise ValueError(f"AMC: unknown moment_estimate '{moment_estimate}'; valid: "
+                             f"{', '.join(MOMENT_ESTIMATES)}")
+        if not (math.isfinite(attitude_rate_deg_s) and 0 <= attitude_rate_deg_s <= 1e4):
+            raise ValueError(f"AMC: attitude_rate_deg_s = {attitude_rate_deg_s!r} is out of "
+                             "range; allowed [0, 1e4] deg/s (0: unshaped)")
+        self.moment_estimate = moment_estimate
+        self.attitude_rate = math.radians(attitude_rate_deg_s)
+        for name, val, hi in (("roll limit (attitude_limits_deg[0])", roll_limit_deg, 90.0),
+                              ("pitch limit (attitude_limits_deg[1])", pitch_limit_deg, 90.0)):
             if not (math.isfinite(val) and 0 < val <= hi):
                 raise ValueError(f"AMC: {name} = {val!r} is out of range; allowed (0, {hi:g}]")
         if not (math.isfinite(preview_time) and preview_time >= 0):
@@ -303,6 +243,10 @@ class AMC:
             "mode": mode_code, "np": npv, "mghr": mghr, "mghp": mghp,
             "roll_lim": self.roll_limit, "pitch_lim": self.pitch_limit, "fmax": self.max_force,
             "ntab": ff.shape[0], "alpha": self.filter_alpha(dt),
+            "est": MOMENT_ESTIMATES[self.moment_estimate],
+            "mhr": self.vehicle.sprung_mass * max(self.vehicle.cg_to_roll_axis, 1e-6),
+            "ay_max": self.vehicle.friction * self.vehicle.gravity,
+            "att_rate": self.attitude_rate * dt,
             "xs0": zeros if static is None else static[0],
             "xt0": zeros if static is None else static[1],
             "k": d["K1"].ravel(), "kw": d["K3"].ravel(), "fsum": F.sum(axis=0).ravel(),
@@ -359,7 +303,7 @@ class AMC:
         road = np.ascontiguousarray(road_velocity, dtype=float)
         Z = np.empty((rows.size, road.shape[0], N_Z))
         amc_preview_tables(out, np.ascontiguousarray(n_valid, dtype=float), rows, int(dec), road,
-                           self._attitude_params(self.filter_alpha(dt)), Z)
+                           self._attitude_params(self.filter_alpha(dt), dt), Z)
         return Z
 
     def _mgh(self) -> tuple[float, float]:
@@ -367,9 +311,28 @@ class AMC:
         or pitch arm has no gravity moment to trade against)."""
         return _mgh(self.vehicle)
 
-    def _attitude_params(self, alpha: float = 0.0) -> np.ndarray:
-        """An AMC parameter vector with what eq. (80) and the moment filter read."""
-        return _attitude_params(self.vehicle, self.roll_limit, self.pitch_limit, alpha)
+    def _attitude_params(self, alpha: float = 0.0, dt: float = 0.0) -> np.ndarray:
+        """An AMC parameter vector with what eq. (80), the moment estimate, its filter and the
+        attitude shaping read."""
+        cp = _attitude_params(self.vehicle, self.roll_limit, self.pitch_limit, alpha)
+        cp[LC.CA_EST] = MOMENT_ESTIMATES[self.moment_estimate]
+        cp[LC.CA_ATT_RATE] = self.attitude_rate * dt
+        return cp
+
+    @classmethod
+    def thesis(cls, vehicle, **kw) -> AMC:
+        """The thesis's reading: eq. (71)'s roll moment from the centripetal h_r m u r and eq.
+        (80)'s attitude unshaped."""
+        kw.setdefault("moment_estimate", "centripetal")
+        kw.setdefault("attitude_rate_deg_s", 0.0)
+        return cls(vehicle, **kw)
+
+    def describe(self) -> str:
+        """The configuration in words (for reports)."""
+        shape = (f"attitude rate <= {math.degrees(self.attitude_rate):g} deg/s"
+                 if self.attitude_rate > 0 else "attitude unshaped")
+        return (f"amc ({self.preview} preview {self.preview_time:g} s; {self.moment_estimate} "
+                f"moment estimate; {shape})")
 
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""
@@ -384,17 +347,21 @@ class AMC:
 
     def __repr__(self) -> str:
         return (f"AMC(preview={self.preview!r}, preview_time={self.preview_time}, "
+                f"moment_estimate={self.moment_estimate!r}, "
+                f"attitude_rate_deg_s={math.degrees(self.attitude_rate):g}, "
                 f"weights={self.weights})")
 
 
 def _mgh(vehicle) -> tuple[float, float]:
-    w = vehicle.sprung_mass * STANDARD_GRAVITY
+    w = vehicle.sprung_mass * vehicle.gravity
     return w * max(vehicle.cg_to_roll_axis, 1e-6), w * max(vehicle.cg_to_pitch_axis, 1e-6)
 
 
 def _attitude_params(vehicle, roll_limit: float, pitch_limit: float, alpha: float):
     cp = np.zeros(LC.CA_TAB)
     cp[LC.CA_MGHR], cp[LC.CA_MGHP] = _mgh(vehicle)
+    cp[LC.CA_MHR] = vehicle.sprung_mass * max(vehicle.cg_to_roll_axis, 1e-6)
+    cp[LC.CA_AY_MAX] = vehicle.friction * vehicle.gravity
     cp[LC.CA_ROLL_LIM] = roll_limit
     cp[LC.CA_PITCH_LIM] = pitch_limit
     cp[LC.CA_ALPHA] = alpha
@@ -411,3 +378,7 @@ def desired_attitude(vehicle, mx, my, roll_limit_deg=20.0, pitch_limit_deg=10.0)
     ph = np.empty_like(mx)
     amc_desired_series(mx, my, cp, th, ph)
     return th, ph
+
+
+__all__ = ["AMC", "MOMENT_ESTIMATES", "PREVIEW_MODES", "AMCWeights", "cost_matrices",
+           "desired_attitude", "discretize", "uncontrollable_directions"]

@@ -11,6 +11,9 @@ import numpy as np
 from numba import njit
 
 from ..layouts.control import CA_ALPHA
+from ..layouts.control import CA_ATT_RATE
+from ..layouts.control import CA_AY_MAX
+from ..layouts.control import CA_EST
 from ..layouts.control import CA_FMAX
 from ..layouts.control import CA_FRATE
 from ..layouts.control import CA_FSUM
@@ -18,6 +21,7 @@ from ..layouts.control import CA_K
 from ..layouts.control import CA_KW
 from ..layouts.control import CA_MGHP
 from ..layouts.control import CA_MGHR
+from ..layouts.control import CA_MHR
 from ..layouts.control import CA_MODE
 from ..layouts.control import CA_NP
 from ..layouts.control import CA_NTAB
@@ -29,8 +33,10 @@ from ..layouts.control import CA_XT0
 from ..layouts.control import CS_AMC_INIT
 from ..layouts.control import CS_AMC_MX
 from ..layouts.control import CS_AMC_MY
+from ..layouts.control import CS_AMC_PH
 from ..layouts.control import CS_AMC_PREV
 from ..layouts.control import CS_AMC_RATE
+from ..layouts.control import CS_AMC_TH
 from ..layouts.control import N_TAB
 from ..layouts.control import N_Z
 from ..layouts.control import O_FACT
@@ -51,6 +57,7 @@ from ..layouts.plant import N_CORNERS
 from ..layouts.plant import N_DIST
 from ..layouts.plant import N_STATE_7V
 from ..layouts.plant import S_ROADV
+from ..layouts.signals import G_AY
 from ..layouts.signals import G_MX
 from ..layouts.signals import G_MY
 from ..layouts.signals import MAP_SIGNAL
@@ -75,6 +82,36 @@ def amc_desired(mx, my, cp):
     lim_r = cp[CA_ROLL_LIM]
     lim_p = cp[CA_PITCH_LIM]
     return min(max(th, -lim_p), lim_p), min(max(phi, -lim_r), lim_r)
+
+
+@njit(cache=True, inline="always")
+def moment_estimates(mx_centripetal, my, ay, cp):
+    """The disturbance moments of eq. (71) the AMC acts on (N m): M_x = h_r m a with a the sprung
+    mass's centripetal acceleration u r (``est`` 0, the thesis's reading), the measured lateral
+    acceleration a_y (``est`` 1), or u r checked against a_y (``est`` 2: u r where both agree in
+    sign and it is the smaller, a_y otherwise); M_y = -h_p m a_x; both bounded by what friction
+    allows, |a| <= mu g. mx_centripetal, my: the logged h_r m u r and -h_p m a_x (N m); ay in
+    m/s^2 (NaN on the 7-DOF vertical plant, whose moments are inputs: then they are used)."""
+    if cp[CA_EST] == 0.0 or ay != ay:  # no measured acceleration: the moment is an input
+        mx = mx_centripetal
+    elif cp[CA_EST] == 1.0:
+        mx = cp[CA_MHR] * ay
+    else:  # the centripetal estimate checked against the measured acceleration
+        ac = mx_centripetal / cp[CA_MHR]
+        mx = cp[CA_MHR] * (ay if ac * ay <= 0.0 else (ac if abs(ac) < abs(ay) else ay))
+    lim_x = cp[CA_MHR] * cp[CA_AY_MAX]
+    lim_y = cp[CA_MGHP] / cp[CA_MGHR] * lim_x  # m h_p mu g
+    return min(max(mx, -lim_x), lim_x), min(max(my, -lim_y), lim_y)
+
+
+@njit(cache=True, inline="always")
+def shape_attitude(target, last, cp):
+    """The desired attitude moves towards ``target`` by at most ``att_rate`` per sample (rad), so
+    that eq. (80)'s saturated reference cannot drive a limit cycle; 0 disables the shaping."""
+    step = cp[CA_ATT_RATE]
+    if step <= 0.0:
+        return target
+    return last + min(max(target - last, -step), step)
 
 
 @njit(cache=True, inline="always")
@@ -137,15 +174,23 @@ def amc_step(k, row, s, cp, cs, cout):
         z[Z_ROADV + i] = s[S_ROADV + i]
     # measured moments through a first-order low-pass (the moment estimate): the tire forces
     # also react to the body's own tilting, which must not feed back into eq. (80) at once
+    mx, my = moment_estimates(row[G_MX], row[G_MY], row[G_AY], cp)
     if cs[CS_AMC_INIT] == 0.0:
-        cs[CS_AMC_MX] = row[G_MX]
-        cs[CS_AMC_MY] = row[G_MY]
+        cs[CS_AMC_MX] = mx
+        cs[CS_AMC_MY] = my
     al = cp[CA_ALPHA]
-    cs[CS_AMC_MX] += al * (row[G_MX] - cs[CS_AMC_MX])
-    cs[CS_AMC_MY] += al * (row[G_MY] - cs[CS_AMC_MY])
+    cs[CS_AMC_MX] += al * (mx - cs[CS_AMC_MX])
+    cs[CS_AMC_MY] += al * (my - cs[CS_AMC_MY])
     z[Z_MX] = cs[CS_AMC_MX]
     z[Z_MY] = cs[CS_AMC_MY]
     th_d, ph_d = amc_desired(z[Z_MX], z[Z_MY], cp)
+    if cs[CS_AMC_INIT] == 0.0:
+        cs[CS_AMC_TH] = th_d
+        cs[CS_AMC_PH] = ph_d
+    th_d = shape_attitude(th_d, cs[CS_AMC_TH], cp)
+    ph_d = shape_attitude(ph_d, cs[CS_AMC_PH], cp)
+    cs[CS_AMC_TH] = th_d
+    cs[CS_AMC_PH] = ph_d
     z[Z_THETA] = th_d
     z[Z_PHI] = ph_d
     deterministic = mode == AMC_DETERMINISTIC and ntab > 0

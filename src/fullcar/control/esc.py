@@ -10,7 +10,6 @@ import numpy as np
 from ..layouts import control as LC
 from ..params.fields import param
 from ..params.fields import validate_dataclass
-from ..units import STANDARD_GRAVITY
 from .esc_kernels import ESC_CONSTANT
 from .esc_kernels import ESC_TV
 from .esc_kernels import ESC_VARIABLE
@@ -38,8 +37,17 @@ class ESCGains:
     fade_speed: float = param(5.0, unit="m/s", doc="full authority above this speed", lo=0,
                               lo_open=True)
     off_speed: float = param(2.0, unit="m/s", doc="zero torque below this speed", lo=0)
-    friction_limit: float = param(0.0, unit="-", doc="1 limits the reference to |r_d| <= mu g/u",
-                                  lo=0, hi=1)
+    friction_limit: float = param(1.0, unit="-", doc="1 limits the reference to |r_d| <= mu g/u "
+                                  "(0: unlimited, as the thesis)", lo=0, hi=1)
+    slip_control: float = param(1.0, unit="-", doc="1: wheel-slip control keeps each commanded "
+                                "wheel's |slip ratio| at or below slip_target (0: the thesis's "
+                                "unlimited torques)", lo=0, hi=1)
+    slip_target: float | None = param(unit="-", doc="largest |slip ratio| the slip control "
+                                      "allows (default: where the tire's pure-slip force peaks "
+                                      "at the rear static load; 0.1 for a linear tire)", lo=0,
+                                      lo_open=True, hi=1, hi_open=True, optional=True)
+    slip_bandwidth: float = param(30.0, unit="rad/s", doc="bandwidth of the slip control loop",
+                                  lo=0, lo_open=True, hi=500)
 
     def __post_init__(self) -> None:
         validate_dataclass(self, "ESC")
@@ -50,9 +58,17 @@ class ESCGains:
                              f"= {self.fade_speed:g} m/s")
 
 
+REFERENCES = ("plant", "thesis")
+"""Cornering stiffness of the reference, eq. (48): the plant's tire at the static loads (front and
+rear axle apart), or the thesis's single linear C_alpha (the vehicle's
+``cornering_stiffness_front``, 26 kN/rad for the presets); a number (N/rad per tire) also works."""
+
+
 class ESC:
-    """Sliding-mode ESC for ``vehicle``, ``variant`` in {"variable", "constant", "tv"}, with
-    gains as keyword arguments (see :class:`ESCGains`; out-of-range values raise ValueError).
+    """Sliding-mode ESC for ``vehicle``, ``variant`` in {"variable", "constant", "tv"},
+    ``reference`` (:data:`REFERENCES` or N/rad), with gains as keyword arguments (see
+    :class:`ESCGains`; out-of-range values raise ValueError). ``ESC.thesis(vehicle, variant)`` is
+    the thesis's law: linear C_alpha, no friction bound, no slip control.
 
     Designed on the 7-DOF horizontal model of the whole vehicle about its composite c.g. (sprung
     plus unsprung masses): m_T, the yaw inertia about that point, the axle distances c and d
@@ -62,9 +78,18 @@ class ESC:
     settles at an offset instead of zero (docs/control.md).
     """
 
-    def __init__(self, vehicle, variant: str = "variable", **gains):
+    def __init__(self, vehicle, variant: str = "variable", *, reference="plant", **gains):
         if variant not in VARIANTS:
             raise ValueError(f"unknown ESC variant '{variant}'; valid: {', '.join(VARIANTS)}")
+        if isinstance(reference, str):
+            if reference not in REFERENCES:
+                raise ValueError(f"unknown ESC reference '{reference}'; valid: "
+                                 f"{', '.join(REFERENCES)} or a cornering stiffness in N/rad")
+        elif isinstance(reference, bool) or not isinstance(reference, (int, float)) \
+                or not (0 < reference < 1e7):
+            raise ValueError(f"ESC reference = {reference!r} N/rad is out of range; allowed "
+                             "(0, 1e7) or one of " + ", ".join(REFERENCES))
+        self.reference = reference
         unknown = set(gains) - {f.name for f in dataclasses.fields(ESCGains)}
         if unknown:
             raise ValueError(f"unknown ESC gains {sorted(unknown)}; valid: "
@@ -75,37 +100,96 @@ class ESC:
         self.variant = variant
         self.gains = ESCGains(**gains)
 
+    @classmethod
+    def thesis(cls, vehicle, variant: str = "variable", **gains) -> ESC:
+        """The thesis's law: eq. (48) with the linear C_alpha, no friction bound, torques
+        applied as the sliding-mode law allocates them (no slip control)."""
+        gains.setdefault("friction_limit", 0.0)
+        gains.setdefault("slip_control", 0.0)
+        return cls(vehicle, variant, reference="thesis", **gains)
+
     @property
     def name(self) -> str:
         return {"variable": "esc", "constant": "esc-cv", "tv": "esc-tv"}[self.variant]
 
-    def params(self) -> np.ndarray:
-        """The packed parameter block (layout ``CE_*``), shape (N_CE,)."""
+    def describe(self) -> str:
+        """The configuration in words (for reports): variant, reference, bound, slip control."""
+        ref = (f"C_alpha {self.reference:g} N/rad" if not isinstance(self.reference, str) else
+               {"plant": "plant tire C_alpha", "thesis": "thesis C_alpha"}[self.reference])
+        g = self.gains
+        slip = (f"slip control {'(tire peak)' if g.slip_target is None else g.slip_target}"
+                if g.slip_control else "no slip control")
+        law = {"variable": "variable-speed law", "constant": "constant-speed law",
+               "tv": "variable-speed law, torque vectoring"}[self.variant]
+        return (f"{self.name} ({law}; {ref}; "
+                f"{'friction bound' if g.friction_limit else 'no friction bound'}; {slip})")
+
+    def stiffnesses(self, tire=None) -> tuple[float, float]:
+        """(front, rear) cornering stiffness per tire of the reference, N/rad; ``tire`` the
+        simulation's (name, code, Pacejka89) from :func:`fullcar.tires.resolve_tire`."""
+        v = self.vehicle
+        if not isinstance(self.reference, str):
+            return float(self.reference), float(self.reference)
+        if self.reference == "thesis":
+            return v.cornering_stiffness_front, v.cornering_stiffness_front
+        name, _, model = tire if tire is not None else ("pacejka", None, None)
+        if name in ("linear", "linear-fixed"):
+            return v.cornering_stiffness_front, v.cornering_stiffness_rear
+        from ..tires import Pacejka89
+
+        model = model or Pacejka89()
+        fz = v.static_wheel_loads
+        return model.cornering_stiffness(fz[0]), model.cornering_stiffness(fz[2])
+
+    def slip_target(self, tire=None) -> float:
+        """The slip control's target |slip ratio|: the gain if set, else where the tire's
+        pure-slip longitudinal force peaks at the rear static load (0.1 for a linear tire)."""
+        if self.gains.slip_target is not None:
+            return self.gains.slip_target
+        name, _, model = tire if tire is not None else ("pacejka", None, None)
+        if name in ("linear", "linear-fixed"):
+            return 0.1
+        from ..tires import Pacejka89
+
+        model = model or Pacejka89()
+        kappa = np.linspace(0.005, 0.6, 1191)
+        return float(kappa[np.argmax(model.fx_pure(float(self.vehicle.static_wheel_loads[2]),
+                                                   -kappa) * -1.0)])
+
+    def params(self, tire=None) -> np.ndarray:
+        """The packed parameter block (layout ``CE_*``), shape (N_CE,), for the simulation's
+        tire (name, code, Pacejka89) (the reference stiffness and the slip target may come from
+        it)."""
         v, g = self.vehicle, self.gains
         xg = v.composite_cg_x
+        cf, cr = self.stiffnesses(tire)
+        lf, lr = v.cg_to_front_axle - xg, v.cg_to_rear_axle + xg
+        kus = v.total_mass / (lf + lr) * (lr / (2.0 * cf) - lf / (2.0 * cr))
         values = {
             "variant": VARIANTS[self.variant], "rho_yaw": g.rho_yaw, "rho_s": g.rho_s,
             "k": g.k_esc, "split": g.split, "max_brake": g.max_brake_torque,
             "max_drive": g.max_drive_torque, "v_fade": g.fade_speed, "v_off": g.off_speed,
-            "mu_limit": g.friction_limit, "calpha": v.cornering_stiffness_front,
+            "mu_limit": g.friction_limit, "kus": kus,
             "mt": v.total_mass,
             # parallel-axis shift of the total yaw inertia to the composite c.g.
             "jz": v.yaw_inertia_total - v.total_mass * xg**2,
             "a": v.half_track_right, "b": v.half_track_left,
             "c": v.cg_to_front_axle - xg, "d": v.cg_to_rear_axle + xg,
-            "jw": v.wheel_inertia, "r0": v.tire_radius, "mu": v.friction, "g": STANDARD_GRAVITY,
+            "jw": v.wheel_inertia, "r0": v.tire_radius, "mu": v.friction, "g": v.gravity,
             "xt0": v.static_tire_deflection, "xg": xg,
+            "slip_on": g.slip_control, "slip_target": self.slip_target(tire),
+            "slip_bw": g.slip_bandwidth,
         }
         return LC.ESC_PARAMS.pack(values)
 
     def __repr__(self) -> str:
-        return f"ESC(variant={self.variant!r}, {self.gains})"
+        return f"ESC(variant={self.variant!r}, reference={self.reference!r}, {self.gains})"
 
 
-def reference_yaw_rate(vehicle, res) -> np.ndarray:
-    """Eq. (48) evaluated along a result (rad/s, shape (n,)): the ESC's desired yaw rate for the
-    speed and steer of any run, passive ones included."""
-    cp = ESC(vehicle).params()
+def reference_yaw_rate(vehicle, res, esc=None, tire=None) -> np.ndarray:
+    """Eq. (48) evaluated along a result (rad/s, shape (n,)): the desired yaw rate of ``esc``
+    (default: ``ESC(vehicle)``) for the speed and steer of any run, passive ones included."""
+    cp = (esc or ESC(vehicle)).params(tire)
     u = np.maximum(res["u"], 0.5)
     return np.array([esc_reference(float(ui), float(di), cp)
                      for ui, di in zip(u, res["steer"], strict=True)])

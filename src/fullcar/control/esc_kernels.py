@@ -11,12 +11,12 @@ from numba import njit
 from ..layouts.control import CE_A
 from ..layouts.control import CE_B
 from ..layouts.control import CE_C
-from ..layouts.control import CE_CALPHA
 from ..layouts.control import CE_D
 from ..layouts.control import CE_G
 from ..layouts.control import CE_JW
 from ..layouts.control import CE_JZ
 from ..layouts.control import CE_K
+from ..layouts.control import CE_KUS
 from ..layouts.control import CE_MAX_BRAKE
 from ..layouts.control import CE_MAX_DRIVE
 from ..layouts.control import CE_MT
@@ -25,6 +25,9 @@ from ..layouts.control import CE_MU_LIMIT
 from ..layouts.control import CE_R0
 from ..layouts.control import CE_RHO_S
 from ..layouts.control import CE_RHO_YAW
+from ..layouts.control import CE_SLIP_BW
+from ..layouts.control import CE_SLIP_ON
+from ..layouts.control import CE_SLIP_TARGET
 from ..layouts.control import CE_SPLIT
 from ..layouts.control import CE_V_FADE
 from ..layouts.control import CE_V_OFF
@@ -44,7 +47,10 @@ from ..layouts.plant import FR
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import RL
 from ..layouts.plant import RR
+from ..layouts.signals import G_ALPHA
+from ..layouts.signals import G_FX
 from ..layouts.signals import G_FY
+from ..layouts.signals import G_KAPPA
 from ..layouts.signals import G_OMEGA
 from ..layouts.signals import G_STEER
 from ..layouts.signals import G_TIRE
@@ -103,6 +109,20 @@ def esc_kappas(variant, u, v, d1, d2, cp):
 
 
 @njit(cache=True)
+def esc_surface_rate(variant, vel, rd_dot, delta, fx, fy, cp):
+    """The sliding surface's rate as the ESC's design model has it (eqs. 59-62), 1/s^2:
+    s' = sum_i kappa_Fxt,i F_x,i + sum_i kappa_Fyt,i F_y,i - rho_s r - rho_yaw r_d', with the
+    wheel-frame tire forces fx, fy (4-tuples, N, fl fr rl rr), vel = (u, v, r) the velocity of
+    the composite c.g. and the yaw rate, delta the front steer (rad), rd_dot the reference's
+    rate. The law sets it to -K_ESC s; a test checks it against the plant's right-hand side."""
+    u, v, r = vel
+    kx0, kx1, kx2, kx3, ky0, ky1, ky2, ky3 = esc_kappas(variant, u, v, delta, delta, cp)
+    return (kx0 * fx[FL] + kx1 * fx[FR] + kx2 * fx[RL] + kx3 * fx[RR] + ky0 * fy[FL]
+            + ky1 * fy[FR] + ky2 * fy[RL] + ky3 * fy[RR] - cp[CE_RHO_S] * r
+            - cp[CE_RHO_YAW] * rd_dot)
+
+
+@njit(cache=True)
 def esc_allocate(t_total, variant, split, max_brake, max_drive, kx_rl, kx_rr, r_rl, r_rr):
     """Rear-wheel torques (rl, rr), N m, from chi = chi_1 - chi_2 + chi_3 (``t_total``), eq. (64).
 
@@ -134,18 +154,42 @@ def esc_allocate(t_total, variant, split, max_brake, max_drive, kx_rl, kx_rr, r_
 
 @njit(cache=True)
 def esc_reference(u, delta, cp):
-    """Desired yaw rate, eq. (48), rad/s: u delta / (L + m_T (d - c) u^2 / (2 L C_alpha)),
-    optionally limited to |r_d| <= mu g / u."""
-    L = cp[CE_C] + cp[CE_D]
-    den = L + cp[CE_MT] * (cp[CE_D] - cp[CE_C]) * u * u / (2.0 * L * cp[CE_CALPHA])
-    rd = u * delta / den
+    """Desired yaw rate, eq. (48), rad/s: u delta / (L + K u^2), K the understeer gradient of the
+    chosen cornering stiffnesses (the thesis's m_T (d - c) / (2 L C_alpha) for one C_alpha per
+    tire), optionally limited to |r_d| <= f mu g / u (f = ``mu_limit``: the share of the road's
+    friction a steady turn may use)."""
+    rd = u * delta / (cp[CE_C] + cp[CE_D] + cp[CE_KUS] * u * u)
     if cp[CE_MU_LIMIT] > 0.0 and u > 0.1:
-        lim = cp[CE_MU] * cp[CE_G] / u
+        lim = cp[CE_MU_LIMIT] * cp[CE_MU] * cp[CE_G] / u
         if rd > lim:
             rd = lim
         elif rd < -lim:
             rd = -lim
     return rd
+
+
+@njit(cache=True, inline="always")
+def slip_control(cmd, kappa, alpha, fx, u, radius, cp):
+    """Wheel-slip control of one wheel's commanded torque cmd (N m, brake < 0, drive > 0), as a
+    production ESC's pressure modulation does. The target is the slip at the tire's force peak,
+    shared with the lateral slip as in the combined-slip model (eq. 45): the resultant
+    hypot(kappa, tan(alpha)) may not pass kappa_target, so |kappa| <= kappa_t =
+    sqrt(kappa_target^2 - tan(alpha)^2) (no torque on a wheel that slides sideways beyond it).
+    While the slip in the command's direction exceeds it (e = sign(cmd) kappa - kappa_t > 0) the
+    torque magnitude is capped at R |F_x| - K_p e, the torque the tire transmits less a
+    correction: the wheel's spin equation J_w omega' = -F_x R + tau then gives
+    d(e)/dt = -omega_c e, so the slip returns to the target at the rate omega_c = ``slip_bw``
+    (K_p = omega_c J_w u / R). F_x is the tire's measured force (in a car, from the wheel's
+    speed and torque). Below the target the command passes unchanged. Returns the applied
+    torque."""
+    sign = -1.0 if cmd < 0.0 else 1.0
+    ta = math.tan(alpha) if alpha == alpha else 0.0
+    target = math.sqrt(max(cp[CE_SLIP_TARGET] ** 2 - ta * ta, 0.0))
+    excess = sign * kappa - target
+    if cmd == 0.0 or excess <= 0.0:
+        return cmd
+    cap = radius * abs(fx) - cp[CE_SLIP_BW] * cp[CE_JW] * u / radius * excess
+    return sign * min(abs(cmd), max(cap, 0.0))
 
 
 @njit(cache=True, inline="always")
@@ -225,3 +269,8 @@ def esc_step(dt, row, cp, cs, cout):
     cout[O_TORQUE + FR] = 0.0
     cout[O_TORQUE + RL] = fade * t_rl
     cout[O_TORQUE + RR] = fade * t_rr
+    if cp[CE_SLIP_ON] > 0.0:
+        for i in range(N_CORNERS):
+            cout[O_TORQUE + i] = slip_control(cout[O_TORQUE + i], row[G_KAPPA + i],
+                                              row[G_ALPHA + i], row[G_FX + i], u_safe,
+                                              _measured_radius(row, cp, i), cp)

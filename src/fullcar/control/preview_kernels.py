@@ -16,9 +16,12 @@ from ..layouts.control import Z_PHI
 from ..layouts.control import Z_ROADV
 from ..layouts.control import Z_THETA
 from ..layouts.plant import N_CORNERS
+from ..layouts.signals import G_AY
 from ..layouts.signals import G_MX
 from ..layouts.signals import G_MY
 from .amc_kernels import amc_desired
+from .amc_kernels import moment_estimates
+from .amc_kernels import shape_attitude
 
 
 @njit(cache=True)
@@ -68,18 +71,25 @@ def amc_preview_tables(OUT, NVALID, rows, dec, roadv, cp, Z):
             pos = k / dec
             j = int(pos)
             if j >= nrec - 1:
-                mx = OUT[b, nrec - 1, G_MX]
-                my = OUT[b, nrec - 1, G_MY]
+                j = nrec - 1
+                f = 0.0
+                j1 = j
             else:
                 f = pos - j
-                mx = OUT[b, j, G_MX] + f * (OUT[b, j + 1, G_MX] - OUT[b, j, G_MX])
-                my = OUT[b, j, G_MY] + f * (OUT[b, j + 1, G_MY] - OUT[b, j, G_MY])
-            z[k, Z_MX] = mx
-            z[k, Z_MY] = my
+                j1 = j + 1
+            mx0, my0 = moment_estimates(OUT[b, j, G_MX], OUT[b, j, G_MY], OUT[b, j, G_AY], cp)
+            mx1, my1 = moment_estimates(OUT[b, j1, G_MX], OUT[b, j1, G_MY], OUT[b, j1, G_AY], cp)
+            z[k, Z_MX] = mx0 + f * (mx1 - mx0)
+            z[k, Z_MY] = my0 + f * (my1 - my0)
         _lowpass_zero_lag_column(z, Z_MX, alpha)
         _lowpass_zero_lag_column(z, Z_MY, alpha)
         for k in range(n):
-            z[k, Z_THETA], z[k, Z_PHI] = amc_desired(z[k, Z_MX], z[k, Z_MY], cp)
+            th, ph = amc_desired(z[k, Z_MX], z[k, Z_MY], cp)
+            if k > 0:
+                th = shape_attitude(th, z[k - 1, Z_THETA], cp)
+                ph = shape_attitude(ph, z[k - 1, Z_PHI], cp)
+            z[k, Z_THETA] = th
+            z[k, Z_PHI] = ph
 
 
 @njit(cache=True)

@@ -14,11 +14,16 @@ from .step import CTRL_NONE
 
 CONTROLLERS = {
     "none": "no controller (passive vehicle)",
-    "esc": "sliding-mode ESC, variable-speed law, rear differential braking (eqs. 47-64)",
-    "esc-cv": "sliding-mode ESC, constant-speed law (eqs. 65-67)",
-    "esc-tv": "sliding-mode ESC with torque vectoring: brake one rear wheel, drive the other",
-    "amc": "LQ attitude motion control with 0.3 s deterministic preview (eqs. 68-80)",
+    "esc": "sliding-mode ESC, variable-speed law, rear differential braking (eqs. 47-64), "
+           "reference from the plant's tire, friction bound, wheel-slip control",
+    "esc-cv": "the same with the constant-speed law (eqs. 65-67)",
+    "esc-tv": "the same with torque vectoring: brake one rear wheel, drive the other",
+    "amc": "LQ attitude motion control, 0.3 s deterministic preview (eqs. 68-80), roll moment "
+           "from the measured lateral acceleration, attitude rate-limited",
     "esc+amc": "ESC and AMC integrated in the same loop (section 3.3); also esc-tv+amc, ...",
+    "esc-thesis": "the thesis's ESC law: linear C_alpha reference, no bound, no slip control "
+                  "(also esc-cv-thesis, esc-tv-thesis)",
+    "amc-thesis": "the thesis's AMC: centripetal roll moment h_r m u r, attitude unshaped",
 }
 """Controller names accepted by :func:`fullcar.simulate` with a one-line description."""
 
@@ -36,10 +41,13 @@ def _controllers_for(control, vehicle):
     for c in items:
         if isinstance(c, str):
             for part in c.split("+"):
-                if part in _ESC_NAMES:
-                    out.append(ESC(vehicle, _ESC_NAMES[part]))
-                elif part == "amc":
-                    out.append(AMC(vehicle))
+                base = part.removesuffix("-thesis")
+                thesis = base != part
+                if base in _ESC_NAMES:
+                    make = ESC.thesis if thesis else ESC
+                    out.append(make(vehicle, _ESC_NAMES[base]))
+                elif base == "amc":
+                    out.append(AMC.thesis(vehicle) if thesis else AMC(vehicle))
                 else:
                     raise ValueError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
         else:
@@ -48,10 +56,11 @@ def _controllers_for(control, vehicle):
 
 
 def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, statics=None,
-                    tables=None):
+                    tables=None, tire=None):
     """Controller code, parameter array (nb, ncp), metadata string and the AMC objects (one per
     run, or None) for ``control``. ``statics[b]`` = (x_s, x_t) static compressions of run b;
-    ``tables[b]`` its deterministic preview table (None for the first pass)."""
+    ``tables[b]`` its deterministic preview table (None for the first pass); ``tire`` the
+    simulation's (name, code, Pacejka89) (the ESC's reference and slip target may use it)."""
     nb = len(vehicles)
     if control is None or control == "none":
         return CTRL_NONE, np.zeros((nb, 1)), "none", [None] * nb
@@ -94,9 +103,9 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
             if model == wrong_model:
                 raise ValueError(f"the {cls.__name__} needs {need}")
             code |= bit
-            names.append(c.name)
+            names.append(c.describe() if hasattr(c, "describe") else c.name)
             if cls is ESC:
-                block = c.params()
+                block = c.params(tire)
             else:
                 extra = c.params(dt=dt, model=model, maneuver=maneuver,
                                  static=None if statics is None else statics[b],

@@ -36,8 +36,9 @@ ESC_PARAMS = Layout("ESC parameters", "CE_", "CE", [
     scalar("max_drive", "N m", "drive torque limit per wheel"),
     scalar("v_fade", "m/s", "full authority above this speed"),
     scalar("v_off", "m/s", "zero torque below this speed"),
-    scalar("mu_limit", "-", "1: limit |r_d| <= mu g / u"),
-    scalar("calpha", "N/rad", "cornering stiffness per tire of eq. (48)"),
+    scalar("mu_limit", "-", "f: limit |r_d| <= f mu g / u (0: unlimited)"),
+    scalar("kus", "s^2/m", "understeer gradient of the reference, eq. (48): r_d = u delta / (L + "
+           "kus u^2)"),
     scalar("mt", "kg", "total mass"),
     scalar("jz", "kg m^2", "yaw inertia of the design model about the composite c.g."),
     scalar("a", "m", "composite c.g. to the right wheels"),
@@ -50,6 +51,9 @@ ESC_PARAMS = Layout("ESC parameters", "CE_", "CE", [
     scalar("g", "m/s^2", "gravity"),
     corner("xt0", "m", "static tire compression (radius when the plant has no tire states)"),
     scalar("xg", "m", "composite c.g. ahead of the body reference point"),
+    scalar("slip_on", "-", "1: wheel-slip control of the commanded torques"),
+    scalar("slip_target", "-", "largest |slip ratio| the slip control allows"),
+    scalar("slip_bw", "rad/s", "bandwidth of the slip control loop"),
 ])
 ESC_PARAMS.export(globals())
 
@@ -70,6 +74,12 @@ AMC_PARAMS = Layout("AMC parameters (after the ESC block)", "CA_", "CA_END", [
     scalar("fmax", "N", "actuator force limit"),
     scalar("ntab", "-", "rows of the deterministic preview table"),
     scalar("alpha", "-", "moment low-pass factor dt / (tau + dt)"),
+    scalar("est", "-", "moment estimate: 0 centripetal h_r m u r, 1 measured lateral "
+           "acceleration h_r m a_y"),
+    scalar("mhr", "kg m", "m h_r: the roll moment per unit lateral acceleration"),
+    scalar("ay_max", "m/s^2", "friction bound of the measured lateral acceleration, mu g"),
+    scalar("att_rate", "rad/sample", "largest change of the desired attitude per sample "
+           "(0: unshaped)"),
     corner("xs0", "m", "static suspension compression subtracted (eq. 88)"),
     corner("xt0", "m", "static tire compression subtracted (eq. 89)"),
     block("k", N_CORNERS * STATE_7V.size, "N/[x]", "state feedback K1, (4, 17) row-major"),
@@ -102,6 +112,8 @@ MEMORY = Layout("controller memory", "CS_", "CSTATE", [
     block("amc_prev", PREVIEW_Z.size, "[z]", "AMC: previous z (rate mode)"),
     scalar("amc_mx", "N m", "AMC: low-passed roll moment M_x"),
     scalar("amc_my", "N m", "AMC: low-passed pitch moment M_y"),
+    scalar("amc_th", "rad", "AMC: shaped desired pitch of the last sample"),
+    scalar("amc_ph", "rad", "AMC: shaped desired roll of the last sample"),
     block("amc_rate", PREVIEW_Z.size, "[z]/sample", "AMC: low-passed rate of change of z"),
 ])
 MEMORY.export(globals())

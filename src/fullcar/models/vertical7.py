@@ -124,8 +124,8 @@ def rhs7v(x, s, p, lin, dx, aux):
     for i in range(N_CORNERS):
         fz = p[P_FZS + i] + p[P_KT + i] * x[L_ZT + i]
         store_corner(aux, i, fz, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0, s[S_FACT + i])
-    aux[A_AX] = 0.0  # no planar motion in this model
-    aux[A_AY] = 0.0
+    aux[A_AX] = math.nan  # no planar motion in this model: the moments are inputs
+    aux[A_AY] = math.nan
     aux[A_MX] = s[S_MX]
     aux[A_MY] = s[S_MY]
     aux[A_STEER] = 0.0

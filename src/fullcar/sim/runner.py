@@ -304,8 +304,10 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     nsub = _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed)
     statics = ([(X0[b, XS : XS + N_CORNERS].copy(), X0[b, XT : XT + N_CORNERS].copy())
                 for b in range(nb)] if model == "14dof" else None)
+    tire_spec = (tire_name, tcode, tm)
     ctrl_code, CP, ctrl_meta, amcs = resolve_control(control, vehicles, model=model, dt=dt,
-                                                     maneuver=maneuver, statics=statics)
+                                                     maneuver=maneuver, statics=statics,
+                                                     tire=tire_spec)
     lin = pack_linear(vehicles[0]) if model == "7dof-v" else np.zeros((1, 1))
     meta = {"vehicle": [v.name for v in vehicles] if batch else vehicles[0].name,
             "maneuver": maneuver.name, "model": model, "tire": tire_name, "control": ctrl_meta,
@@ -339,7 +341,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
 
         def rebuild(tables):
             return resolve_control(control, vehicles, model=model, dt=dt, maneuver=maneuver,
-                                   statics=statics, tables=tables)[1]
+                                   statics=statics, tables=tables, tire=tire_spec)[1]
 
         run(CP)
         if deterministic:

@@ -1,0 +1,156 @@
+"""The ESC against independent computations: its design model of the sliding surface's rate
+against the plant's right-hand side, its law against that model, the reaching rate, and its
+wheel-slip control on the combined-slip tire."""
+
+import math
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar import maneuvers as M
+from fullcar.control import ESC
+from fullcar.control.esc_kernels import ESC_VARIABLE
+from fullcar.control.esc_kernels import esc_step
+from fullcar.control.esc_kernels import esc_surface_rate
+from fullcar.layouts import control as LC
+from fullcar.layouts import plant as L
+from fullcar.layouts import signals as S
+from fullcar.models.dispatch import MODEL_7H
+from fullcar.models.dispatch import rhs_eval
+from fullcar.params.packed import pack_vehicle
+from fullcar.tires import TIRE_COMBINED
+from fullcar.tires import TIRE_PACEJKA
+from fullcar.tires import Pacejka89
+
+
+def _random_state(rng, car):
+    x = np.zeros(L.N_STATE_7H)
+    u = rng.uniform(8.0, 35.0)
+    x[L.H_U], x[L.H_V], x[L.H_YAW_RATE] = u, rng.uniform(-2.0, 2.0), rng.uniform(-0.6, 0.6)
+    radius = car.tire_radius - car.static_tire_deflection
+    x[L.H_OMEGA : L.H_OMEGA + 4] = u / radius * (1.0 + rng.uniform(-0.08, 0.05, 4))
+    s = np.zeros(L.N_STAGE)
+    s[L.S_STEER] = rng.uniform(-0.08, 0.08)
+    s[L.S_MU : L.S_MU + 4] = 1.0
+    return x, s
+
+
+@pytest.mark.parametrize("tire", [TIRE_PACEJKA, TIRE_COMBINED])
+def test_design_model_of_the_surface_rate_equals_the_plant(oversteer, tire):
+    """For random states of the 7-DOF horizontal plant, the surface rate the ESC's design model
+    gives from the tire forces (eqs. 59-62) equals rho_yaw (r' - r_d') + rho_s beta' computed
+    from the plant's own right-hand side, beta taken at the composite c.g. (1e-9)."""
+    car = oversteer
+    esc = ESC(car)
+    cp = esc.params()
+    p = pack_vehicle(car)
+    tc = Pacejka89().coefficients
+    rng = np.random.default_rng(3)
+    xg = car.composite_cg_x
+    for _ in range(50):
+        x, s = _random_state(rng, car)
+        dx, aux = rhs_eval(MODEL_7H, tire, x, s, p, tc, np.zeros((1, 1)))
+        u, v, r = x[L.H_U], x[L.H_V] + xg * x[L.H_YAW_RATE], x[L.H_YAW_RATE]
+        ud, vd, rd = dx[L.H_U], dx[L.H_V] + xg * dx[L.H_YAW_RATE], dx[L.H_YAW_RATE]
+        rd_dot = rng.uniform(-0.5, 0.5)
+        want = esc.gains.rho_yaw * (rd - rd_dot) + esc.gains.rho_s * (vd * u - ud * v) \
+            / (u * u + v * v)
+        got = esc_surface_rate(ESC_VARIABLE, (u, v, r), rd_dot, s[L.S_STEER],
+                               tuple(aux[L.A_FX : L.A_FX + 4]), tuple(aux[L.A_FY : L.A_FY + 4]),
+                               cp)
+        assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * max(abs(want), 1.0))
+
+
+def test_law_sets_the_model_rate_to_the_reaching_law(oversteer):
+    """Where the torque is not clipped, the ESC's command makes its model's surface rate, with
+    F_x = (tau - J_w omega') / R from the wheel equation, equal to -K_ESC s (eq. 50): the
+    equivalent control plus the reaching term."""
+    car = oversteer
+    cp = ESC(car, slip_control=0.0, friction_limit=0.0).params()
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(200):
+        row = np.full(S.N_SIG, np.nan)
+        u = rng.uniform(8.0, 30.0)
+        row[S.G_U], row[S.G_V], row[S.G_YAW_RATE] = u, rng.uniform(-1, 1), rng.uniform(-.4, .4)
+        row[S.G_STEER] = rng.uniform(-0.05, 0.05)
+        row[S.G_FY : S.G_FY + 4] = rng.uniform(-3000, 3000, 4)
+        row[S.G_TIRE : S.G_TIRE + 4] = car.static_tire_deflection
+        row[S.G_TORQUE : S.G_TORQUE + 4] = 0.0
+        w0 = u / 0.26 * (1 + rng.uniform(-0.02, 0.02, 4))
+        w1 = w0 + rng.uniform(-2.0, 2.0, 4)
+        cs, cout = np.zeros(LC.N_CSTATE), np.zeros(LC.N_COUT)
+        row[S.G_OMEGA : S.G_OMEGA + 4] = w0
+        esc_step(0.005, row.copy(), cp, cs, cout)  # the previous sample: r_d and omega
+        rd_prev = cout[LC.O_YAW_RATE_REF]
+        row[S.G_OMEGA : S.G_OMEGA + 4] = w1
+        cout[:] = 0.0
+        esc_step(0.005, row.copy(), cp, cs, cout)
+        tau = cout[LC.O_TORQUE : LC.O_TORQUE + 4]
+        if not (0 < np.abs(tau).max() < car.max_brake_torque - 1):
+            continue
+        radius = car.tire_radius - car.static_tire_deflection
+        fx = tuple((tau - car.wheel_inertia * (w1 - w0) / 0.005) / radius)
+        rd_dot = (cout[LC.O_YAW_RATE_REF] - rd_prev) / 0.005
+        v_cg = row[S.G_V] + car.composite_cg_x * row[S.G_YAW_RATE]
+        got = esc_surface_rate(ESC_VARIABLE, (u, v_cg, row[S.G_YAW_RATE]), rd_dot,
+                               row[S.G_STEER], fx, tuple(row[S.G_FY : S.G_FY + 4]), cp)
+        want = -cp[LC.CE_K] * cout[LC.O_SURFACE]
+        assert got == pytest.approx(want, rel=1e-9, abs=1e-9)
+        checked += 1
+    assert checked > 50
+
+
+@pytest.mark.parametrize("model", ["7dof-h", "14dof"])
+@pytest.mark.parametrize("k_esc", [5.0, 10.0])
+def test_reaching_rate_measured_from_the_surface_is_k_esc(oversteer, model, k_esc):
+    """Driving straight at 60 km/h from a yaw rate of 0.1 rad/s (r_d = 0), the surface decays as
+    exp(-K_ESC t) (eq. 50): the rate fitted to log|s| over 0.02-0.25 s is K_ESC within 10 %, on
+    the design model's plant and on the 14-DOF one (a law with K off by 2x fails)."""
+    m = M.straight(speed_kph=60, duration=0.5)
+    r = fullcar.simulate(oversteer, m, model=model, tire="pacejka", initial={"yaw_rate": 0.1},
+                         control=[ESC(oversteer, k_esc=k_esc, slip_control=0.0)])
+    assert np.abs(r.corners("torque_cmd")).max() < oversteer.max_brake_torque
+    s = r["sliding_surface"]
+    k = (r.time > 0.02) & (r.time < 0.25)
+    rate = -np.polyfit(r.time[k], np.log(np.abs(s[k])), 1)[0]
+    assert rate == pytest.approx(k_esc, rel=0.10)
+
+
+def test_slip_control_keeps_braked_wheels_near_the_force_peak(oversteer):
+    """Integrated maneuver (3 deg at 80 km/h) on the combined-slip tire: with slip control no
+    configuration spins out or stops at a limit, and every commanded wheel's |slip ratio| stays
+    within the target + 0.05; the thesis's unlimited ESC+AMC locks a wheel and spins."""
+    m = M.get("integrated")
+    tire = ("combined", TIRE_COMBINED, Pacejka89(combined=True))
+    target = ESC(oversteer).slip_target(tire)
+    assert 0.05 < target < 0.2
+    for control in ("esc", "esc-cv", "esc-tv", "esc+amc", "esc-tv+amc"):
+        r = fullcar.simulate(oversteer, m, tire="combined", control=control)
+        assert r.ok, (control, r.events)
+        assert np.abs(r["yaw_rate"]).max() < math.radians(30.0), control
+        braked = np.abs(r.corners("torque_cmd")) > 1.0
+        assert np.abs(r.corners("kappa"))[braked].max() <= target + 0.05, control
+    thesis = fullcar.simulate(oversteer, m, tire="combined", control="esc-thesis+amc-thesis")
+    assert not thesis.ok or np.abs(thesis.corners("kappa")).max() > 0.5
+
+
+@pytest.mark.parametrize("control", ["esc", "esc-cv", "esc-tv", "amc", "esc+amc",
+                                     "esc-thesis", "amc-thesis"])
+def test_every_controller_runs_closed_loop_on_the_combined_tire(oversteer, control):
+    """Each controller on the S-turn with the combined-slip tire: no event, the ESCs track the
+    reference yaw rate better than the passive car, the AMC tilts into the turns."""
+    m = M.get("s-turn")
+    r = fullcar.simulate(oversteer, m, tire="combined", control=control)
+    assert r.ok, r.events
+    if "esc" in control:
+        p = fullcar.simulate(oversteer, m, tire="combined")
+        esc = ESC.thesis(oversteer) if "thesis" in control else ESC(oversteer)
+        ref = fullcar.control.esc.reference_yaw_rate(oversteer, p, esc)
+        ref_c = fullcar.control.esc.reference_yaw_rate(oversteer, r, esc)
+        assert np.sqrt(np.mean((r["yaw_rate"] - ref_c) ** 2)) < \
+            np.sqrt(np.mean((p["yaw_rate"] - ref) ** 2))
+    if "amc" in control:
+        k = np.argmax(np.abs(r["roll_ref"]))
+        assert r["roll"][k] * r["roll_ref"][k] > 0
