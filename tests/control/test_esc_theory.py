@@ -13,6 +13,7 @@ from fullcar.control import ESC
 from fullcar.control.esc_kernels import ESC_VARIABLE
 from fullcar.control.esc_kernels import esc_step
 from fullcar.control.esc_kernels import esc_surface_rate
+from fullcar.control.esc_kernels import slip_control
 from fullcar.layouts import control as LC
 from fullcar.layouts import plant as L
 from fullcar.layouts import signals as S
@@ -154,3 +155,48 @@ def test_every_controller_runs_closed_loop_on_the_combined_tire(oversteer, contr
     if "amc" in control:
         k = np.argmax(np.abs(r["roll_ref"]))
         assert r["roll"][k] * r["roll_ref"][k] > 0
+
+
+@pytest.mark.parametrize("sign", [-1.0, 1.0])
+def test_slip_control_law_returns_the_slip_at_its_bandwidth(oversteer, sign):
+    """Where a wheel's slip passes the target, the capped torque makes the plant's own wheel-spin
+    equation (7-DOF horizontal right-hand side) return the excess e = sign kappa - kappa_t at
+    de/dt = -omega_c e (u held), for braking (sign -1) and driving (+1), kappa_t shrunk by the
+    lateral slip as the combined-slip model shares it; below the target the command passes."""
+    car = oversteer
+    esc = ESC(car)
+    tire = ("combined", TIRE_COMBINED, Pacejka89(combined=True))
+    cp = esc.params(tire)
+    p = pack_vehicle(car)
+    tc = Pacejka89(combined=True).coefficients
+    radii = car.tire_radius - car.static_tire_deflection  # the 7-DOF plant's rolling radii
+    target = esc.slip_target(tire)
+    wc = esc.gains.slip_bandwidth
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(40):
+        x, s = _random_state(rng, car)
+        u = x[L.H_U]
+        i = int(rng.integers(2, 4))
+        radius = float(radii[i])
+        kappa = sign * rng.uniform(target + 0.02, 0.4)
+        x[L.H_OMEGA + i] = u * (1.0 + kappa) / radius
+        _, aux = rhs_eval(MODEL_7H, TIRE_COMBINED, x, s, p, tc, np.zeros((1, 1)))
+        k_i, a_i, fx_i = aux[L.A_KAPPA + i], aux[L.A_ALPHA + i], aux[L.A_FX + i]
+        cmd = sign * 3000.0
+        tau = slip_control(cmd, k_i, a_i, fx_i, u, radius, cp)
+        kt = math.sqrt(max(target**2 - math.tan(a_i) ** 2, 0.0))
+        e = sign * k_i - kt
+        assert e > 0
+        s[L.S_TORQUE + i] = tau
+        dx, _ = rhs_eval(MODEL_7H, TIRE_COMBINED, x, s, p, tc, np.zeros((1, 1)))
+        de = sign * radius * dx[L.H_OMEGA + i] / u
+        if abs(tau) > 0.0:  # a cap above zero: the law's rate holds exactly
+            assert de == pytest.approx(-wc * e, rel=1e-9), (kappa, tau)
+            checked += 1
+        else:  # the cap would need the opposite torque: released, the slip returns as fast
+            assert -wc * e <= de < 0.0  # as the tire alone pulls it back
+        assert abs(tau) <= abs(cmd) and tau * cmd >= 0.0
+        # below the target the command is untouched
+        assert slip_control(cmd, sign * 0.5 * kt, a_i, fx_i, u, radius, cp) == cmd
+    assert checked >= 20

@@ -19,14 +19,18 @@ from fullcar.cli import main
 REQUIRED = [
     "tires.small.fy_fl_peak_N.linear", "tires.small.fy_fl_peak_N.pacejka",
     "tires.large.fy_fl_peak_N.linear", "tires.large.fy_fl_peak_N.pacejka",
-    *[f"esc_s_turn.speed_final_kph.{k}" for k in ("passive", "esc", "esc-tv")],
-    *[f"esc_s_turn.yaw_rate_rms_error_deg_s.{k}" for k in ("passive", "esc", "esc-tv")],
+    *[f"esc_s_turn.speed_final_kph.{k}" for k in ("passive", "esc", "esc-cv", "esc-tv")],
+    *[f"esc_s_turn.yaw_rate_rms_error_deg_s.{k}" for k in ("passive", "esc", "esc-cv",
+                                                           "esc-tv")],
+    *[f"esc_s_turn.braked_slip_peak.{k}" for k in ("esc", "esc-cv", "esc-tv")],
     *[f"amc_curve.fz_front_lr_diff_N_at_3s.{k}" for k in ("passive", "amc")],
     *[f"amc_curve.fy_front_lr_diff_N_at_3s.{k}" for k in ("passive", "amc")],
     *[f"integrated.beta_rms_deg.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
     *[f"integrated.fy_rear_lr_diff_peak_N.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
     *[f"integrated.tire_defl_front_lr_diff_mean_m.{k}" for k in ("passive", "esc", "amc",
                                                                  "esc+amc")],
+    *[f"integrated.braked_slip_peak.{k}" for k in ("esc", "esc+amc")],
+    "integrated.slip_target",
     *[f"stability_map.stable_fraction.{k}" for k in ("passive", "esc", "amc", "esc+amc")],
     *[f"presets.understeer_gradient_deg_per_g.{k}" for k in ("oversteer", "understeer",
                                                              "neutral")],
@@ -67,6 +71,38 @@ def test_metrics_json_has_every_key(report):
     for key in REQUIRED:
         v = _get(data, key)
         assert isinstance(v, float) and np.isfinite(v), key
+
+
+def test_every_experiment_states_its_configuration_and_robustness(report):
+    """metrics.json and the page name the tire, the ESC law and reference, the slip control and
+    the AMC estimate of each experiment; each controller claim has a robustness table over pure
+    / combined tire x thesis / plant C_alpha x slip control off / on, whose main row decides
+    the verdict."""
+    data = json.loads((report / "metrics.json").read_text())
+    html = (report / "index.html").read_text()
+    cfg = data["config"]
+    assert "combined slip" in cfg["esc"]["tire"] and "combined slip" in cfg["integrated"]["tire"]
+    assert "constant-speed law" in cfg["esc"]["esc-cv"]
+    assert "plant tire C_alpha" in cfg["integrated"]["esc"]
+    assert "slip control" in cfg["stability"]["esc"] and "checked" in cfg["stability"]["amc"]
+    assert "pure slip" in cfg["tires"]["tires compared"]
+    verdicts = {}
+    for part in html.split("<section id='")[1:]:
+        name = part.split("'")[0]
+        verdicts[name] = part.split("class='verdict ")[1].split(">")[1].split("<")[0]
+    for name in ("esc", "integrated", "stability"):
+        (rob,) = data["robustness"][name]
+        rows = rob["rows"]
+        labels = list(rows)
+        for tire in ("pure slip", "combined slip"):
+            for ref in ("thesis C_alpha", "plant C_alpha"):
+                for slip in ("slip control off", "slip control on"):
+                    assert any(tire in k and ref in k and slip in k for k in labels), (name,
+                                                                                      tire)
+        (main,) = [v for k, v in rows.items() if "(main)" in k]
+        assert (verdicts[name] == "reproduced") == main["holds"], name
+        assert main["holds"] == (main["failing_parts"] == [])
+    assert "claim holds" in html and "(main)" in html
 
 
 def test_report_files(report):

@@ -8,6 +8,7 @@ from datetime import UTC
 from datetime import datetime
 
 from .._version import __version__
+from .configs import MAIN
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -17,7 +18,7 @@ h1{margin-bottom:.2em} section{border-top:1px solid #ccc;margin-top:2em;padding-
 .failed{background:#f8d0d0} table{border-collapse:collapse;margin:.8em 0}
 td,th{border:1px solid #bbb;padding:.3em .6em;text-align:left;font-size:.92em}
 .figs img{max-width:49%;margin:.2em 0;border:1px solid #eee} pre{background:#f6f6f6;padding:.6em}
-.claim{font-style:italic}
+.claim{font-style:italic} .yes{background:#d4f4d4} .no{background:#f8d0d0}
 """
 
 
@@ -44,6 +45,11 @@ def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
         f"{' (quick mode: shortened maneuvers and grid)' if quick else ''}.</p>",
         "<h2>Summary</h2><table id='summary'><tr><th>experiment</th><th>verdict</th></tr>",
         *rows, "</table>",
+        "<p>Every experiment states its configuration (tire model, ESC law and reference, slip "
+        "control, AMC moment estimate). A verdict holds for the main configuration: "
+        f"{e(MAIN.label())}. Each claim is also measured with pure-slip tires, the thesis's "
+        "C_alpha, no slip control and the thesis's AMC estimate; the robustness tables show "
+        "where it breaks, and a sentence about a cause quotes those ablations.</p>",
         "<p>Numbers: <a href='metrics.json'>metrics.json</a>. Time histories: one CSV per run "
         "(links in each section).</p>",
     ]
@@ -65,10 +71,23 @@ def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
             parts.append(f"<p>Error: {e(o.error)}</p><pre>{e(o.reason)}</pre>")
         elif o.reason:
             parts.append(f"<p>{e(o.reason)}</p>")
+        if o.config:
+            parts.append("<h3>Configuration</h3><table class='config'>")
+            parts += [f"<tr><th>{e(k)}</th><td>{e(str(v))}</td></tr>"
+                      for k, v in o.config.items()]
+            parts.append("</table>")
         if o.table:
             parts.append("<table><tr><th>quantity</th><th>thesis</th><th>fullcar</th></tr>")
             parts += [f"<tr><td>{e(q)}</td><td>{e(str(t))}</td><td>{e(str(f))}</td></tr>"
                       for q, t, f in o.table]
+            parts.append("</table>")
+        for rob in o.robustness:
+            parts.append(f"<h3>Robustness</h3><p>{e(rob.claim)}</p><table class='robustness'>"
+                         "<tr><th>configuration</th><th>claim holds</th><th>parts that fail"
+                         "</th><th>numbers</th></tr>")
+            parts += [f"<tr><td>{e(label)}</td><td class='{'yes' if h else 'no'}'>"
+                      f"{'yes' if h else 'no'}</td><td>{e(', '.join(f))}</td><td>{e(t)}</td>"
+                      "</tr>" for label, t, h, f in rob.rows]
             parts.append("</table>")
         if o.figures:
             parts.append("<div class='figs'>")
