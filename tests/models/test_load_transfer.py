@@ -21,15 +21,16 @@ def _unsprung_moment(car):
     return float((car.unsprung_masses * car.wheel_centre_heights).sum())
 
 
-@pytest.mark.parametrize("name", ["neutral", "oversteer"])
-@pytest.mark.parametrize("steer_deg", [1.0, 2.0])
-def test_roll_moment_balance_in_steady_turns(name, steer_deg):
+@pytest.mark.parametrize(("name", "steer_deg", "g_level"), [
+    ("neutral", 0.9, 0.3), ("neutral", 2.5, 0.6), ("oversteer", 1.2, 0.3),
+    ("oversteer", 3.0, 0.6)])
+def test_roll_moment_balance_in_steady_turns(name, steer_deg, g_level):
     """sum (F_z - F_z,static) y = -(m_s a_y h + sum m_u a_y r_w) - m_s g h_r sin(phi): all of
-    the lateral load transfer a rigid body needs, at about 0.3 g and 0.55 g (80 km/h)."""
+    the lateral load transfer a rigid body needs, in steady turns at 0.3 g and 0.6 g (80 km/h)."""
     car = fullcar.vehicle(name)
     r = fullcar.simulate(car, M.steady_curve(speed_kph=80, steer_deg=steer_deg, duration=8.0))
     ay, phi = r["ay"][-1], r["roll"][-1]
-    assert 0.25 * car.gravity < abs(ay) < 0.65 * car.gravity
+    assert abs(ay) == pytest.approx(g_level * car.gravity, abs=0.02 * car.gravity)
     dfz = r.corners("fz")[-1] - car.static_wheel_loads
     want = -(car.sprung_mass * ay * car.cg_height + _unsprung_moment(car) * ay) \
         - car.sprung_mass * car.gravity * car.cg_to_roll_axis * math.sin(phi)
