@@ -13,43 +13,18 @@ This module is the top of the layers (docs/architecture.md): it may import any o
 none of them imports it.
 """
 
+from . import _cache  # noqa: E402
 from ._version import __version__
 
-
-def _configure_numba_cache() -> None:
-    """Point numba's on-disk cache at a folder keyed by a hash of fullcar's sources.
-
-    Numba keys a cached kernel on its own file only, not on the functions it calls from other
-    files; a folder per source hash makes any change recompile everything exactly once. Users may
-    set NUMBA_CACHE_DIR (or FULLCAR_CACHE_DIR for the parent folder) themselves.
-    """
-    import hashlib
-    import os
-    from pathlib import Path
-
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return
-    root = Path(__file__).parent
-    h = hashlib.sha1(__version__.encode())
-    for f in sorted(root.rglob("*.py")):
-        h.update(f.relative_to(root).as_posix().encode())
-        h.update(f.read_bytes())
-    base = Path(os.environ.get("FULLCAR_CACHE_DIR", Path.home() / ".cache" / "fullcar"))
-    path = base / f"numba-{h.hexdigest()[:16]}"
-    os.environ["NUMBA_CACHE_DIR"] = str(path)
-    try:
-        import numba.core.config as ncfg
-
-        ncfg.CACHE_DIR = str(path)
-    except Exception:  # pragma: no cover - numba missing is reported by the imports below
-        pass
-
-
-_configure_numba_cache()
+_cache.configure(__version__)
+_cache.install_recovery()
 
 from . import analysis  # noqa: E402
 from . import control  # noqa: E402
 from . import maneuvers  # noqa: E402
+from .errors import FileError  # noqa: E402
+from .errors import FullcarError  # noqa: E402
+from .errors import InputError  # noqa: E402
 from .params import ParameterError  # noqa: E402
 from .params import Vehicle  # noqa: E402
 from .params import load_vehicle  # noqa: E402
@@ -81,6 +56,9 @@ __all__ = [
     "TIRE_MODELS",
     "BatchResult",
     "Event",
+    "FileError",
+    "FullcarError",
+    "InputError",
     "Limits",
     "LinearTire",
     "Pacejka89",

@@ -11,17 +11,36 @@ import json
 import sys
 from pathlib import Path
 
+from .errors import FullcarError
+from .fileio import write_text
 
-class CLIError(Exception):
+
+class CLIError(FullcarError):
     """A user error: printed without a traceback, exit code 2."""
 
 
 def _prepare_out(out: str, force: bool) -> Path:
+    if not out or not out.strip():
+        raise CLIError("--out must name a folder")
     p = Path(out)
+    if p.exists() and not p.is_dir():
+        raise CLIError(f"--out '{p}' is a file, not a folder")
     if p.exists() and any(p.iterdir()) and not force:
         raise CLIError(f"output folder '{p}' is not empty; pass --force to overwrite its files")
-    p.mkdir(parents=True, exist_ok=True)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise CLIError(f"cannot create the output folder '{p}': {e.strerror or e}") from None
     return p
+
+
+def _vehicle(name: str | None, default: str):
+    """The preset or file ``name`` (the ``default`` preset when the option is not given)."""
+    from .params import vehicle
+
+    if name is not None and not name.strip():
+        raise CLIError("--vehicle must name a preset or a .toml file (got an empty string)")
+    return vehicle(default if name is None else name)
 
 
 def _cmd_list(args) -> int:
@@ -92,18 +111,13 @@ def _build_maneuver(args):
 
 
 def _cmd_run(args) -> int:
-    from .params import vehicle
     from .plotting import save_signals
     from .sim.runner import simulate
 
     m = _build_maneuver(args)
     if args.duration is not None:
         m = m.with_duration(args.duration)
-    vname = args.vehicle or m.vehicle or "neutral"
-    try:
-        car = vehicle(vname)
-    except ValueError as e:
-        raise CLIError(str(e)) from None
+    car = _vehicle(args.vehicle, m.vehicle or "neutral")
     out = _prepare_out(args.out, args.force)
     res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt)
     stem = f"{m.name}_{args.model}_{args.tire}_{args.control or 'none'}"
@@ -114,7 +128,7 @@ def _cmd_run(args) -> int:
     save_signals(res, names, out / f"{stem}.png", title=f"{m.description} - {args.model}, "
                  f"{args.tire}, control {args.control or 'none'}")
     summary = {"vehicle": car.name, "maneuver": m.name, **res.meta, **res.summary()}
-    (out / f"{stem}.json").write_text(json.dumps(summary, indent=2, default=float))
+    write_text(out / f"{stem}.json", json.dumps(summary, indent=2, default=float))
     print(f"wrote {out / stem}.csv, .png, .json")
     for k, unit in (("speed_final", "m/s"), ("yaw_rate_peak_abs", "rad/s"),
                     ("beta_peak_abs", "rad"), ("roll_peak_abs", "rad")):
@@ -159,11 +173,10 @@ def _cmd_reproduce(args) -> int:
 def _cmd_stability(args) -> int:
     from .analysis import StabilityCriterion
     from .analysis import stability_map
-    from .params import vehicle
     from .plotting import plot_stability_map
 
     out = _prepare_out(args.out, args.force)
-    car = vehicle(args.vehicle)
+    car = _vehicle(args.vehicle, "oversteer")
     crit = StabilityCriterion(time_limit=args.time_limit)
     control = None if args.control in (None, "none") else args.control
 
@@ -172,15 +185,17 @@ def _cmd_stability(args) -> int:
         print(f"\r[{'#' * n}{'.' * (30 - n)}] {done}/{total} runs", end="", file=sys.stderr,
               flush=True)
 
+    tty = sys.stderr.isatty()  # the bar only on a terminal
     sm = stability_map(car, control=control, speed_kph=args.speed_kph, grid=_grid(args.grid),
-                       criterion=crit, progress=bar, chunk=256)
-    print(file=sys.stderr)
+                       criterion=crit, progress=bar if tty else None, chunk=256)
+    if tty:
+        print(file=sys.stderr)
     stem = f"stability_{(args.control or 'none').replace('+', '_')}"
     plot_stability_map(sm, out / f"{stem}.png")
     summary = {"vehicle": car.name, "control": args.control or "none",
                "speed_kph": args.speed_kph, "grid": list(_grid(args.grid)),
                "stable_fraction": sm.stable_fraction, "time_limit_s": crit.time_limit}
-    (out / f"{stem}.json").write_text(json.dumps(summary, indent=2))
+    write_text(out / f"{stem}.json", json.dumps(summary, indent=2))
     print(f"stable fraction {sm.stable_fraction:.3f}; wrote {out / stem}.png, .json")
     return 0
 
@@ -224,7 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_reproduce)
 
     s = sub.add_parser("stability-map", help="phase-portrait stability test (section 4.5)")
-    s.add_argument("--vehicle", default="oversteer")
+    s.add_argument("--vehicle", help="preset name or .toml file (default: oversteer)")
     s.add_argument("--control", default=None, help="none, esc, amc, esc+amc, ...")
     s.add_argument("--speed-kph", type=float, default=50.0)
     s.add_argument("--grid", default="41x41")
@@ -236,10 +251,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run the command line; exit codes: 0 done, 1 an experiment failed, 2 a refused input or
+    file error (one line, no traceback), 3 a run stopped by an event, 130 interrupted (SIGINT,
+    one line; outputs are written atomically, so nothing partial is left)."""
     try:
+        args = build_parser().parse_args(argv)
         return args.func(args)
-    except (CLIError, ValueError, FileExistsError, FileNotFoundError) as e:
+    except KeyboardInterrupt:
+        print("fullcar: interrupted", file=sys.stderr)
+        return 130
+    except (FullcarError, ValueError, OSError) as e:
         print(f"fullcar: error: {e}", file=sys.stderr)
         return 2
 

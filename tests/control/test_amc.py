@@ -83,7 +83,10 @@ def test_constant_roll_target_tracked_to_predicted_offset(neutral):
     mx = 3000.0
     m = _moment_maneuver(lambda t: np.full_like(t, mx), duration=6.0)
     amc = AMC(neutral, preview="hold")
-    r = fullcar.simulate(neutral, m, model="7dof-v", control=amc)
+    # the saturated actuators pull the inner wheels' linear tires below zero load in the first
+    # 25 ms; this checks the linear closed loop against its design, so that is allowed
+    r = fullcar.simulate(neutral, m, model="7dof-v", control=amc,
+                         limits=fullcar.Limits(allow_negative_load=True))
     th_d, ph_d = desired_attitude(neutral, [mx], [0.0])
     assert r["roll_ref"][-1] == pytest.approx(ph_d[0])
     assert ph_d[0] < 0  # tilt against the moment

@@ -179,6 +179,7 @@ def test_nan_state_stops_with_event(neutral):
     cfg = LR.RUN_CONFIG.pack(dict(model=MODEL_14, tire=TIRE_PACEJKA, ctrl=0, nsub=0, nout=nout,
                                   dec=1)).astype(np.int64)
     settings = LR.RUN_SETTINGS.pack(dict(dt=0.005, roll=1.0, pitch=1.0, liftoff_time=0.5,
+                                         wheel_speed=100.0, travel=0.5, neg_load=1.0,
                                          lat_coef=0.0, rate0=80.0, stab=2.5))
     run_batch(cfg, settings, x0[None], pack_vehicle(neutral)[None],
               fullcar.Pacejka89().coefficients, np.zeros((1, 1)), m.time, m.table,
@@ -189,7 +190,7 @@ def test_nan_state_stops_with_event(neutral):
 
 def test_bad_initial_values_and_tire_coefficients(neutral):
     m = M.straight(speed_kph=50, duration=1.0)
-    with pytest.raises(ValueError, match="initial lateral_velocity = nan"):
+    with pytest.raises(ValueError, match="lateral_velocity = nan m/s is out of range"):
         fullcar.simulate(neutral, m, initial={"lateral_velocity": float("nan")})
     c = fullcar.Pacejka89().coefficients.copy()
     c[0] = 0.0

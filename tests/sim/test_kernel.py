@@ -64,7 +64,10 @@ def test_stiff_wheel_spin_in_one_step(neutral, torque, speed_kph, steer_deg):
     lam = c * neutral.tire_radius**2 / (neutral.wheel_inertia * 10 / 3.6)
     assert lam * 0.005 > 4 * 2.79
     man = _braking(torque, speed_kph, steer_deg)
-    one = fullcar.simulate(neutral, man, tire="combined", substeps=1)
+    # +1,200 N m from rest spins the wheel past the default 100 m/s over-speed limit in 0.7 s;
+    # this test is about the integration step, so the limit is raised
+    lim = fullcar.Limits(wheel_speed=1000.0)
+    one = fullcar.simulate(neutral, man, tire="combined", substeps=1, limits=lim)
     ref = fullcar.simulate(neutral, man, tire="combined", method="RK45")
     assert one.ok and np.all(np.isfinite(one.states))
     scale = max(speed_kph / 3.6, 1.0)

@@ -127,12 +127,12 @@ def test_7dof_vertical_plant(neutral):
         ({"dt": 0.05, "substeps": 1}, r"too large for stability.*allowed \(0, "),
         ({"substeps": 0}, r"substeps = 0 must be an integer >= 1"),
         ({"initial": {"spin": 1}}, r"unknown initial keys"),
-        ({"initial": {"speed": -3.0}}, r"initial speed"),
+        ({"initial": {"speed": -3.0}}, r"initial=...\): speed = -3.0 m/s is out of range"),
     ],
 )
 def test_bad_arguments(neutral, kwargs, match):
     with pytest.raises(ValueError, match=match):
-        fullcar.simulate(neutral, M.step_steer(duration=0.5), **kwargs)
+        fullcar.simulate(neutral, M.step_steer(t_start=0.1, duration=0.5), **kwargs)
 
 
 def test_bad_maneuvers():

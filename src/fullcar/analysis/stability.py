@@ -10,6 +10,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import maneuvers as M
+from ..errors import Bound
+from ..errors import InputError
+from ..errors import InputTypeError
 from ..params.fields import param
 from ..params.fields import validate_dataclass
 from ..sim.runner import Limits
@@ -31,9 +34,9 @@ class StabilityCriterion:
     max_yaw_rate: float = param(math.radians(150.0), unit="rad/s", doc="yaw-rate threshold",
                                 lo=0, lo_open=True)
     max_roll: float = param(math.radians(25.0), unit="rad", doc="roll threshold (crash, 25 deg "
-                            "in the thesis)", lo=0, lo_open=True)
+                            "in the thesis)", lo=0, lo_open=True, hi=1.5)
     max_pitch: float = param(math.radians(10.0), unit="rad", doc="pitch threshold", lo=0,
-                             lo_open=True)
+                             lo_open=True, hi=1.5)
     settle_yaw_rate: float = param(math.radians(2.0), unit="rad/s", doc="equilibrium tolerance "
                                    "on the yaw rate", lo=0, lo_open=True)
     settle_lateral_velocity: float = param(0.2, unit="m/s", doc="equilibrium tolerance on the "
@@ -111,6 +114,37 @@ class StabilityMap:
         return float(self.stable.mean())
 
 
+_SPEED = Bound(0, 360, "km/h", lo_open=True)
+
+
+def _grid_arg(grid) -> tuple[int, int]:
+    """(n_r, n_v) from ``grid``: two integers >= 2 with at most 250,000 points."""
+    try:
+        nr, nv = grid
+    except (TypeError, ValueError):
+        raise InputTypeError(f"stability_map(): grid must be two integers (n_yaw_rates, "
+                             f"n_lateral_velocities), got {grid!r}") from None
+    side = Bound(2, 250_000, integer=True)
+    nr = side.check("grid[0] (yaw rates)", nr, "stability_map()")
+    nv = side.check("grid[1] (lateral velocities)", nv, "stability_map()")
+    if nr * nv > 250_000:
+        raise InputError(f"stability_map(): grid {nr} x {nv} = {nr * nv:,} points; allowed at "
+                         "most 250,000")
+    return nr, nv
+
+
+def _axis(name: str, values, lim: float, unit: str) -> np.ndarray:
+    """A 1-D, finite, non-empty axis of initial values within +-lim."""
+    try:
+        a = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputTypeError(f"stability_map(): {name} must be an array of numbers") from None
+    if a.ndim != 1 or a.size < 1 or not np.all(np.isfinite(a)) or np.abs(a).max() > lim:
+        raise InputError(f"stability_map(): {name} must be a non-empty 1-D array of finite "
+                         f"values in [-{lim:g}, {lim:g}] {unit}")
+    return a
+
+
 def stability_map(vehicle, *, control=None, speed_kph: float = 50.0, yaw_rates=None,
                   lateral_velocities=None, grid=(41, 41), criterion=None, model: str = "14dof",
                   tire: str = "pacejka", dt: float = 0.005, chunk: int = 512,
@@ -122,10 +156,19 @@ def stability_map(vehicle, *, control=None, speed_kph: float = 50.0, yaw_rates=N
     and runs to ``criterion.time_limit`` in one compiled batch (in chunks of ``chunk`` runs);
     ``progress(done, total)`` is called after each chunk.
     """
+    if criterion is not None and not isinstance(criterion, StabilityCriterion):
+        raise InputTypeError(f"stability_map(): criterion must be a StabilityCriterion, got "
+                             f"{type(criterion).__name__}")
     c = criterion or StabilityCriterion()
-    nr, nv = grid
-    yr = np.radians(np.linspace(-100, 100, nr)) if yaw_rates is None else np.asarray(yaw_rates)
-    lv = np.linspace(-8, 8, nv) if lateral_velocities is None else np.asarray(lateral_velocities)
+    nr, nv = _grid_arg(grid)
+    _SPEED.check("speed_kph", speed_kph, "stability_map()")
+    chunk = Bound(1, 1e6, integer=True).check("chunk", chunk, "stability_map()")
+    if progress is not None and not callable(progress):
+        raise InputTypeError("stability_map(): progress must be a function(done, total) or None")
+    yr = np.radians(np.linspace(-100, 100, nr)) if yaw_rates is None else _axis(
+        "yaw_rates", yaw_rates, 50.0, "rad/s")
+    lv = np.linspace(-8, 8, nv) if lateral_velocities is None else _axis(
+        "lateral_velocities", lateral_velocities, 50.0, "m/s")
     R, Vv = np.meshgrid(yr, lv, indexing="ij")
     inits = [{"yaw_rate": float(r), "lateral_velocity": float(v)}
              for r, v in zip(R.ravel(), Vv.ravel(), strict=True)]

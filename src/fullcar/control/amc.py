@@ -9,6 +9,7 @@ import math
 import numpy as np
 import scipy.linalg as sla
 
+from ..errors import InputError
 from ..layouts import control as LC
 from ..layouts.control import N_TAB
 from ..layouts.control import N_Z
@@ -93,42 +94,42 @@ class AMC:
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
             if unknown:
-                raise ValueError(f"unknown AMC weights {sorted(unknown)}; valid: "
+                raise InputError(f"unknown AMC weights {sorted(unknown)}; valid: "
                                  f"{', '.join(f.name for f in dataclasses.fields(AMCWeights))}")
             weights = AMCWeights(**weights)
         self.weights = weights or AMCWeights()
         if preview not in PREVIEW_MODES:
-            raise ValueError(f"unknown preview '{preview}'; valid: {', '.join(PREVIEW_MODES)}")
+            raise InputError(f"unknown preview '{preview}'; valid: {', '.join(PREVIEW_MODES)}")
         try:
             roll_limit_deg, pitch_limit_deg = (float(a) for a in attitude_limits_deg)
         except (TypeError, ValueError):
-            raise ValueError(f"AMC: attitude_limits_deg = {attitude_limits_deg!r} must be two "
+            raise InputError(f"AMC: attitude_limits_deg = {attitude_limits_deg!r} must be two "
                              "numbers (roll, pitch) in deg") from None
         if moment_estimate not in MOMENT_ESTIMATES:
-            raise ValueError(f"AMC: unknown moment_estimate '{moment_estimate}'; valid: "
+            raise InputError(f"AMC: unknown moment_estimate '{moment_estimate}'; valid: "
                              f"{', '.join(MOMENT_ESTIMATES)}")
         if not (math.isfinite(attitude_rate_deg_s) and 0 <= attitude_rate_deg_s <= 1e4):
-            raise ValueError(f"AMC: attitude_rate_deg_s = {attitude_rate_deg_s!r} is out of "
+            raise InputError(f"AMC: attitude_rate_deg_s = {attitude_rate_deg_s!r} is out of "
                              "range; allowed [0, 1e4] deg/s (0: unshaped)")
         self.moment_estimate = moment_estimate
         self.attitude_rate = math.radians(attitude_rate_deg_s)
         for name, val, hi in (("roll limit (attitude_limits_deg[0])", roll_limit_deg, 90.0),
                               ("pitch limit (attitude_limits_deg[1])", pitch_limit_deg, 90.0)):
             if not (math.isfinite(val) and 0 < val <= hi):
-                raise ValueError(f"AMC: {name} = {val!r} is out of range; allowed (0, {hi:g}]")
+                raise InputError(f"AMC: {name} = {val!r} is out of range; allowed (0, {hi:g}]")
         if not (math.isfinite(preview_time) and preview_time >= 0):
-            raise ValueError(f"AMC: preview_time = {preview_time!r} s must be >= 0")
+            raise InputError(f"AMC: preview_time = {preview_time!r} s must be >= 0")
         fmax = vehicle.max_active_force if max_force is None else max_force
         if not (math.isfinite(fmax) and fmax > 0):
-            raise ValueError(f"AMC: max_force = {fmax!r} N is out of range; allowed (0, inf)")
+            raise InputError(f"AMC: max_force = {fmax!r} N is out of range; allowed (0, inf)")
         if not (isinstance(iterations, int) and iterations >= 1):
-            raise ValueError(f"AMC: iterations = {iterations!r} must be an integer >= 1")
+            raise InputError(f"AMC: iterations = {iterations!r} must be an integer >= 1")
         if not (math.isfinite(moment_filter_hz) and moment_filter_hz > 0):
-            raise ValueError(f"AMC: moment_filter_hz = {moment_filter_hz!r} is out of range; "
+            raise InputError(f"AMC: moment_filter_hz = {moment_filter_hz!r} is out of range; "
                              "allowed (0, inf) Hz")
         self.moment_filter_hz = float(moment_filter_hz)
         if not (0 < tolerance < 1):
-            raise ValueError(f"AMC: tolerance = {tolerance!r} is out of range; allowed (0, 1)")
+            raise InputError(f"AMC: tolerance = {tolerance!r} is out of range; allowed (0, 1)")
         self.vehicle = vehicle
         self.preview = preview
         self.preview_time = float(preview_time)
@@ -147,7 +148,7 @@ class AMC:
                 _R_EIGENVALUES.pop(next(iter(_R_EIGENVALUES)))
             _R_EIGENVALUES[(vehicle, self.weights)] = ev
         if ev.min() <= 1e-12 * max(ev.max(), 1e-300):
-            raise ValueError(f"AMC weights make R singular (eigenvalues {ev}); the control-force "
+            raise InputError(f"AMC weights make R singular (eigenvalues {ev}); the control-force "
                              f"weight 'force' (rho_14..17) = {self.weights.force:g} must be > 0")
 
     name = "amc"
@@ -183,7 +184,7 @@ class AMC:
         try:
             P = sla.solve_discrete_are(A1, B1, Q, R, s=N1)
         except (np.linalg.LinAlgError, ValueError) as e:
-            raise ValueError(
+            raise InputError(
                 f"AMC Riccati equation has no stabilising solution for weights {self.weights} "
                 f"at dt = {dt:g} s ({e}); raise the tracking/travel weights or lower 'force'"
             ) from None
@@ -222,7 +223,7 @@ class AMC:
         ``feedforward`` (n, 6) that table already passed through :meth:`feedforward_table`.
         """
         if maneuver is not None and self.preview_time > maneuver.duration:
-            raise ValueError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
+            raise InputError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
                              f"maneuver ({maneuver.duration:g} s)")
         d = self.design(dt)
         npv = d["np"]

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from ..errors import InputError
 from ..layouts.plant import L_PITCH
 from ..layouts.plant import L_PITCH_RATE
 from ..layouts.plant import L_ROLL
@@ -82,7 +83,7 @@ def discretize(A, B, D, dt, method="euler"):
         big[:n, n:] = np.hstack([B, D])
         e = sla.expm(big * dt)
         return e[:n, :n], e[:n, n : n + B.shape[1]], e[:n, n + B.shape[1] :]
-    raise ValueError(f"unknown discretization '{method}'; valid: euler, zoh")
+    raise InputError(f"unknown discretization '{method}'; valid: euler, zoh")
 
 
 def uncontrollable_directions(vehicle) -> np.ndarray:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..layouts import control as LC
 from ..params.fields import param
 from ..params.fields import validate_dataclass
@@ -52,9 +53,9 @@ class ESCGains:
     def __post_init__(self) -> None:
         validate_dataclass(self, "ESC")
         if self.rho_yaw == 0 and self.rho_s == 0:
-            raise ValueError("ESC: rho_yaw and rho_s cannot both be 0")
+            raise InputError("ESC: rho_yaw and rho_s cannot both be 0")
         if self.off_speed >= self.fade_speed:
-            raise ValueError(f"ESC: off_speed = {self.off_speed:g} m/s must be below fade_speed "
+            raise InputError(f"ESC: off_speed = {self.off_speed:g} m/s must be below fade_speed "
                              f"= {self.fade_speed:g} m/s")
 
 
@@ -80,19 +81,19 @@ class ESC:
 
     def __init__(self, vehicle, variant: str = "variable", *, reference="plant", **gains):
         if variant not in VARIANTS:
-            raise ValueError(f"unknown ESC variant '{variant}'; valid: {', '.join(VARIANTS)}")
+            raise InputError(f"unknown ESC variant '{variant}'; valid: {', '.join(VARIANTS)}")
         if isinstance(reference, str):
             if reference not in REFERENCES:
-                raise ValueError(f"unknown ESC reference '{reference}'; valid: "
+                raise InputError(f"unknown ESC reference '{reference}'; valid: "
                                  f"{', '.join(REFERENCES)} or a cornering stiffness in N/rad")
         elif isinstance(reference, bool) or not isinstance(reference, (int, float)) \
                 or not (0 < reference < 1e7):
-            raise ValueError(f"ESC reference = {reference!r} N/rad is out of range; allowed "
+            raise InputError(f"ESC reference = {reference!r} N/rad is out of range; allowed "
                              "(0, 1e7) or one of " + ", ".join(REFERENCES))
         self.reference = reference
         unknown = set(gains) - {f.name for f in dataclasses.fields(ESCGains)}
         if unknown:
-            raise ValueError(f"unknown ESC gains {sorted(unknown)}; valid: "
+            raise InputError(f"unknown ESC gains {sorted(unknown)}; valid: "
                              f"{', '.join(f.name for f in dataclasses.fields(ESCGains))}")
         gains.setdefault("max_brake_torque", vehicle.max_brake_torque)
         gains.setdefault("max_drive_torque", vehicle.max_drive_torque)

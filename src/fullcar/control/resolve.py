@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+from ..errors import InputTypeError
 from ..layouts.control import N_CE
 from .amc import AMC
 from .esc import ESC
@@ -49,7 +51,7 @@ def _controllers_for(control, vehicle):
                 elif base == "amc":
                     out.append(AMC.thesis(vehicle) if thesis else AMC(vehicle))
                 else:
-                    raise ValueError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
+                    raise InputError(f"unknown control '{c}'; valid: {', '.join(CONTROLLERS)}")
         else:
             out.append(c)
     return out
@@ -95,13 +97,13 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
         for c in ctrls:
             kind = next((k for k in _KINDS if isinstance(c, k[0])), None)
             if kind is None:
-                raise TypeError(f"control must be a name or a fullcar controller, got "
+                raise InputTypeError(f"control must be a name or a fullcar controller, got "
                                 f"{type(c).__name__}")
             cls, bit, wrong_model, need = kind
             if code & bit:
-                raise ValueError(f"only one {cls.__name__} may be given")
+                raise InputError(f"only one {cls.__name__} may be given")
             if model == wrong_model:
-                raise ValueError(f"the {cls.__name__} needs {need}")
+                raise InputError(f"the {cls.__name__} needs {need}")
             code |= bit
             names.append(c.describe() if hasattr(c, "describe") else c.name)
             if cls is ESC:

@@ -22,15 +22,20 @@ RUN_SETTINGS = Layout("run settings (float64)", "SET_", "SET", [
     scalar("roll", "rad", "roll limit that stops the run"),
     scalar("pitch", "rad", "pitch limit that stops the run"),
     scalar("liftoff_time", "s", "how long a wheel may stay off the ground"),
+    scalar("wheel_speed", "m/s", "largest wheel circumferential speed r_o |omega|"),
+    scalar("travel", "m", "largest suspension deflection from the static position"),
+    scalar("neg_load", "-", "1: a negative load of the linear vertical plant stops the run"),
     scalar("lat_coef", "m/s^2", "lateral/yaw slip stiffness times speed (sub-step schedule)"),
     scalar("rate0", "1/s", "speed-independent stiffest rate, the wheel hop (sub-step schedule)"),
     scalar("stab", "-", "|h lambda| allowed for RK4 stability"),
 ])
 RUN_SETTINGS.export(globals())
 
-EVENT_KINDS = ("none", "nan", "roll_limit", "pitch_limit", "wheel_liftoff")
+EVENT_KINDS = ("none", "nan", "roll_limit", "pitch_limit", "wheel_liftoff", "negative_load",
+               "wheel_overspeed", "suspension_travel")
 """Event kinds by code (0 = none)."""
-EV_NONE, EV_NAN, EV_ROLL, EV_PITCH, EV_LIFTOFF = range(len(EVENT_KINDS))
+(EV_NONE, EV_NAN, EV_ROLL, EV_PITCH, EV_LIFTOFF, EV_NEGATIVE_LOAD, EV_OVERSPEED,
+ EV_TRAVEL) = range(len(EVENT_KINDS))
 
 RECORD = Layout("per-run record: stopping event, then the metrics", "", "RECORD", [
     scalar("e_kind", "-", "event code (EVENT_KINDS)"),

@@ -1,11 +1,8 @@
 """Maneuvers: time tables of steer, wheel torque, road height and friction, plus initial
 conditions. Factories take edge units in their names (``speed_kph``, ``steer_deg``)."""
 
-from .core import CSV_COLUMNS
 from .core import Maneuver
 from .core import ManeuverError
-from .core import from_csv
-from .core import from_table
 from .core import lane_change
 from .core import ramp_steer
 from .core import road_bump
@@ -17,6 +14,9 @@ from .core import step_steer
 from .core import straight
 from .library import NAMES
 from .library import get
+from .tables import CSV_COLUMNS
+from .tables import from_csv
+from .tables import from_table
 
 __all__ = [
     "CSV_COLUMNS",

@@ -9,15 +9,19 @@ table linearly at every integration stage. Factories take edge units in their ar
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from dataclasses import field
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 
+from ..errors import Bound
+from ..errors import InputError
+from ..errors import InputTypeError
+from ..errors import choice
+from ..errors import text_arg
+from ..errors import validated
 from ..layouts.core import CORNERS
 from ..layouts.plant import FL
 from ..layouts.plant import FR
@@ -35,10 +39,35 @@ from ..units import kph_to_mps
 from ..units import mps_to_kph
 
 MAX_STEER = math.radians(45.0)
+MAX_DURATION = 3600.0
+"""Longest maneuver, s (one hour: 720,000 samples of 5 ms)."""
+MAX_SPEED = 100.0
+"""Highest initial speed, m/s (360 km/h)."""
+
+SPEED_KPH = Bound(0, 360, "km/h")
+STEER_DEG = Bound(-45, 45, "deg")
+DURATION = Bound(0, MAX_DURATION, "s", lo_open=True)
+T_START = Bound(0, MAX_DURATION, "s")
+RISE_TIME = Bound(0, 100, "s", lo_open=True)
+RATE_DEG_S = Bound(0, 1000, "deg/s", lo_open=True)
+FREQUENCY_HZ = Bound(0, 20, "Hz", lo_open=True)
+"""Up to 20 Hz: at least 10 samples per period on the 5 ms table grid (the Nyquist limit of
+that grid is 100 Hz; a car's response has faded long before 20 Hz)."""
+PERIOD = Bound(0.05, 1000, "s")
+CYCLES = Bound(0, 1e4, "", lo_open=True, optional=True)
+HEIGHT = Bound(-0.5, 0.5, "m")
+MU = Bound(0, 3, "", lo_open=True)
 
 
-class ManeuverError(ValueError):
+class ManeuverError(InputError):
     """A maneuver definition is invalid (the message names the field, value and allowed range)."""
+
+
+class ManeuverTypeError(ManeuverError, InputTypeError):
+    """A maneuver argument of the wrong type."""
+
+
+_ERR = (ManeuverError, ManeuverTypeError)
 
 
 @dataclass(frozen=True)
@@ -62,10 +91,14 @@ class Maneuver:
     meta: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        t = np.ascontiguousarray(np.asarray(self.time, dtype=float))
-        tab = np.ascontiguousarray(np.asarray(self.table, dtype=float))
-        _check_positive("duration", self.duration, "s")
-        if not (math.isfinite(self.speed) and 0.0 <= self.speed <= 100.0):
+        t = np.ascontiguousarray(_floats("time", self.time))
+        tab = np.ascontiguousarray(_floats("table", self.table))
+        text_arg("name", self.name, "Maneuver")
+        where = f"maneuver '{self.name}'"
+        object.__setattr__(self, "duration", DURATION.check("duration", self.duration, where, _ERR))
+        for nm in ("speed", "lateral_velocity", "yaw_rate"):
+            object.__setattr__(self, nm, Bound().check(nm, getattr(self, nm), where, _ERR))
+        if not (math.isfinite(self.speed) and 0.0 <= self.speed <= MAX_SPEED):
             raise ManeuverError(
                 f"maneuver '{self.name}': speed = {mps_to_kph(self.speed):g} km/h is out of range; "
                 "allowed [0, 360] km/h"
@@ -111,19 +144,20 @@ class Maneuver:
 
     def with_duration(self, duration: float) -> Maneuver:
         """Same inputs over a new duration (s); the table is held beyond its last row."""
-        _check_positive("duration", duration, "s")
-        return replace(self, duration=float(duration))
+        return replace(self, duration=DURATION.check("duration", duration, "with_duration()", _ERR))
 
     def with_initial(self, *, speed_kph: float | None = None, lateral_velocity: float | None = None,
                      yaw_rate: float | None = None) -> Maneuver:
         """Copy with new initial speed (km/h), lateral velocity (m/s) or yaw rate (rad/s)."""
         kw = {}
         if speed_kph is not None:
-            kw["speed"] = kph_to_mps(float(speed_kph))
+            kw["speed"] = _speed(speed_kph)
         if lateral_velocity is not None:
-            kw["lateral_velocity"] = float(lateral_velocity)
+            kw["lateral_velocity"] = Bound(-50, 50, "m/s").check(
+                "lateral_velocity", lateral_velocity, "with_initial()", _ERR)
         if yaw_rate is not None:
-            kw["yaw_rate"] = float(yaw_rate)
+            kw["yaw_rate"] = Bound(-50, 50, "rad/s").check("yaw_rate", yaw_rate, "with_initial()",
+                                                             _ERR)
         return replace(self, **kw)
 
     def mirrored(self) -> Maneuver:
@@ -144,12 +178,6 @@ class Maneuver:
         return {n: np.interp(tt, self.time, self.table[:, j]) for j, n in enumerate(INPUT_NAMES)}
 
 
-def _check_positive(name, value, unit):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or value <= 0:
-        raise ManeuverError(f"{name} = {value!r} {unit} is out of range; allowed (0, inf) {unit}")
-
-
 def _check_time(name, t):
     if not np.all(np.isfinite(t)):
         raise ManeuverError(f"{name}: contains NaN or infinite values")
@@ -168,24 +196,27 @@ def _empty(time: np.ndarray) -> np.ndarray:
 
 
 def _speed(speed_kph: float) -> float:
-    if isinstance(speed_kph, bool) or not isinstance(speed_kph, (int, float)) or not math.isfinite(
-            speed_kph) or speed_kph < 0:
-        raise ManeuverError(f"speed_kph = {speed_kph!r} is out of range; allowed [0, 360] km/h")
-    return kph_to_mps(float(speed_kph))
+    return kph_to_mps(SPEED_KPH.check("speed_kph", speed_kph, errors=_ERR))
+
+
+def _starts_before(fn: str, t_start: float, duration: float) -> None:
+    """A maneuver whose input starts at or after its end would silently do nothing."""
+    if t_start >= duration:
+        raise ManeuverError(f"{fn}(): t_start = {t_start:g} s is not before the end, duration = "
+                            f"{duration:g} s; allowed t_start in [0, duration) s")
 
 
 def _grid(duration: float, step: float = 0.005) -> np.ndarray:
-    _check_positive("duration", duration, "s")
     n = max(int(round(duration / step)), 1)
     return np.linspace(0.0, duration, n + 1)
 
 
 def _breakpoints(duration: float, *points: float) -> np.ndarray:
-    _check_positive("duration", duration, "s")
     pts = sorted({0.0, float(duration), *[float(p) for p in points if 0 < p < duration]})
     return np.array(pts)
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, duration=DURATION)
 def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
     """No inputs: coast straight ahead from ``speed_kph`` (km/h) for ``duration`` (s)."""
     t = _breakpoints(duration)
@@ -193,11 +224,13 @@ def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
                     description=f"coast straight at {speed_kph:g} km/h")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, duration=DURATION,
+           rise_time=RISE_TIME)
 def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float = 0.5,
                duration: float = 8.0, rise_time: float = 0.1) -> Maneuver:
     """Steer step of ``steer_deg`` (road-wheel angle, deg) at ``t_start`` s, reached linearly
     in ``rise_time`` s and held until ``duration`` s, from ``speed_kph`` (km/h)."""
-    _check_positive("rise_time", rise_time, "s")
+    _starts_before("step_steer", t_start, duration)
     t = _breakpoints(duration, t_start, t_start + rise_time)
     tab = _empty(t)
     tab[:, IN_STEER] = np.interp(t, [t_start, t_start + rise_time], [0.0, math.radians(steer_deg)])
@@ -205,11 +238,14 @@ def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float =
                     description=f"{steer_deg:g} deg step steer at {speed_kph:g} km/h")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, rate_deg_s=RATE_DEG_S, t_start=T_START, duration=DURATION,
+           max_deg=STEER_DEG)
 def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float = 0.5,
                duration: float = 10.0, max_deg: float = 10.0) -> Maneuver:
     """Steer ramp at ``rate_deg_s`` (deg/s) from ``t_start`` (s) up to ``max_deg`` (deg), then
     held until ``duration`` (s), from ``speed_kph`` (km/h): quasi-steady cornering (ISO 4138
     style)."""
+    _starts_before("ramp_steer", t_start, duration)
     t_end = t_start + abs(max_deg / rate_deg_s)
     t = _breakpoints(duration, t_start, t_end)
     tab = _empty(t)
@@ -218,13 +254,15 @@ def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float 
                     description=f"steer ramp {rate_deg_s:g} deg/s to {max_deg:g} deg")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, frequency_hz=FREQUENCY_HZ,
+           t_start=T_START, duration=DURATION, cycles=CYCLES)
 def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz: float = 0.5,
                t_start: float = 0.5, duration: float = 8.0,
                cycles: float | None = None) -> Maneuver:
     """Sinusoidal steer of ``amplitude_deg`` (deg) at ``frequency_hz`` (Hz) from ``t_start``
     (s) until ``duration`` (s), from ``speed_kph`` (km/h); ``cycles`` limits it to that many
     periods (then zero)."""
-    _check_positive("frequency_hz", frequency_hz, "Hz")
+    _starts_before("sine_steer", t_start, duration)
     t = _grid(duration)
     ph = 2 * math.pi * frequency_hz * (t - t_start)
     on = t >= t_start
@@ -236,6 +274,8 @@ def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz
                     description=f"{amplitude_deg:g} deg sine steer at {frequency_hz:g} Hz")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
+           duration=DURATION)
 def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: float = 2.5,
                 t_start: float = 0.5, duration: float = 6.0) -> Maneuver:
     """Single lane change: one sine ``period`` (s) of steer, ``amplitude_deg`` (deg) left then
@@ -244,6 +284,8 @@ def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: flo
     return replace(m, name="lane-change", description=f"single lane change, {amplitude_deg:g} deg")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
+           duration=DURATION)
 def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 4.0,
            t_start: float = 0.5, duration: float = 8.0) -> Maneuver:
     """S-turn of thesis Fig. 17: one steer ``period`` (s), left then right, of
@@ -253,6 +295,8 @@ def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 
     return replace(m, name="s-turn", description=f"S-turn, {amplitude_deg:g} deg, {period:g} s")
 
 
+@validated(_ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, ramp_time=RISE_TIME,
+           duration=DURATION)
 def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float = 0.5,
                  ramp_time: float = 1.0, duration: float = 6.0) -> Maneuver:
     """Steady curve of thesis Fig. 26: steer ramps to ``steer_deg`` (deg) over ``ramp_time``
@@ -262,12 +306,15 @@ def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float
                    description=f"steady curve, {steer_deg:g} deg at {speed_kph:g} km/h")
 
 
+@validated(_ERR, height=HEIGHT, t_start=T_START, length_s=RISE_TIME)
 def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
               t_start: float = 1.0, length_s: float = 0.1) -> Maneuver:
     """Copy of ``maneuver`` with a triangular road bump of ``height`` (m) from ``t_start`` (s)
     lasting ``length_s`` (s) under the given ``corners`` (names from fl, fr, rl, rr; call again
     with a later t_start for the rear wheels)."""
-    idx = [_corner_index(c) for c in corners]
+    _check_maneuver("road_bump", maneuver)
+    _starts_before("road_bump", t_start, maneuver.duration)
+    idx = [_corner_index(c) for c in ((corners,) if isinstance(corners, str) else corners)]
     t = np.union1d(maneuver.time, [t_start, t_start + length_s / 2, t_start + length_s])
     t = t[t <= max(maneuver.time[-1], t_start + length_s)]
     tab = np.column_stack([np.interp(t, maneuver.time, maneuver.table[:, j])
@@ -278,9 +325,11 @@ def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
     return replace(maneuver, time=t, table=tab, name=maneuver.name + "+bump")
 
 
+@validated(_ERR, mu_left=MU, mu_right=MU)
 def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0.3) -> Maneuver:
     """Copy of ``maneuver`` on a split-friction surface: multipliers ``mu_left`` and
     ``mu_right`` for the left and right wheels."""
+    _check_maneuver("split_friction", maneuver)
     tab = maneuver.table.copy()
     tab[:, IN_MU + FL] = mu_left
     tab[:, IN_MU + RL] = mu_left
@@ -290,97 +339,21 @@ def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0
 
 
 def _corner_index(c: str) -> int:
-    if c not in CORNERS:
-        raise ManeuverError(f"unknown corner '{c}'; valid: {', '.join(CORNERS)}")
-    return CORNERS.index(c)
-
-
-def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
-               speed_kph: float = 60.0, duration: float | None = None,
-               name: str = "table") -> Maneuver:
-    """Maneuver from arrays: ``time_s`` (n,) strictly increasing, s; ``steer_deg`` (n,)
-    road-wheel steer, deg; ``torque_nm`` (drive +, brake -), ``road_m`` (road height) and ``mu``
-    (friction multiplier) of shape (n, 4) in fl, fr, rl, rr order; initial ``speed_kph``
-    (km/h); ``duration`` (s, default the last time); ``name``."""
-    t = np.asarray(time_s, dtype=float)
-    if t.ndim != 1 or t.size < 2:
-        raise ManeuverError("time_s must be a 1-D array with at least 2 samples")
-    _check_time("time_s", t)
-    tab = _empty(t)
-
-    def put(label, arr, col, width, scale=1.0):
-        a = np.asarray(arr, dtype=float)
-        shape = (t.size,) if width == 1 else (t.size, N_CORNERS)
-        if a.shape != shape:
-            raise ManeuverError(f"{label} must have shape {shape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ManeuverError(f"{label} contains NaN or infinite values")
-        if width == 1:
-            tab[:, col] = a * scale
-        else:
-            tab[:, col : col + N_CORNERS] = a * scale
-
-    if steer_deg is not None:
-        put("steer_deg", steer_deg, IN_STEER, 1, math.pi / 180)
-    if torque_nm is not None:
-        put("torque_nm", torque_nm, IN_TORQUE, N_CORNERS)
-    if road_m is not None:
-        put("road_m", road_m, IN_ROAD, N_CORNERS)
-    if mu is not None:
-        put("mu", mu, IN_MU, N_CORNERS)
-    dur = float(t[-1]) if duration is None else duration
-    return Maneuver(name, dur, _speed(speed_kph), t, tab, description=f"table maneuver '{name}'")
-
-
-CSV_COLUMNS = (["time_s", "steer_deg"] + [f"torque_{c}_nm" for c in CORNERS]
-               + [f"road_{c}_m" for c in CORNERS] + [f"mu_{c}" for c in CORNERS])
-
-
-def from_csv(path, *, speed_kph: float = 60.0, duration: float | None = None) -> Maneuver:
-    """Maneuver from the CSV file at ``path`` with a header. Required column ``time_s``;
-    optional ``steer_deg``, ``torque_<corner>_nm``, ``road_<corner>_m``, ``mu_<corner>``.
-    Initial ``speed_kph`` (km/h); ``duration`` (s, default the last time)."""
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"maneuver file not found: {p}")
-    with p.open(newline="") as fh:
-        reader = csv.reader(fh)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise ManeuverError(f"{p}: empty file") from None
-        unknown = [h for h in header if h not in CSV_COLUMNS]
-        if unknown:
-            raise ManeuverError(f"{p}: unknown columns {unknown}; valid: {', '.join(CSV_COLUMNS)}")
-        if "time_s" not in header:
-            raise ManeuverError(f"{p}: missing column 'time_s'")
-        rows = []
-        for ln, r in enumerate(reader, start=2):
-            if not r:
-                continue
-            try:
-                rows.append([float(v) for v in r])
-            except ValueError:
-                raise ManeuverError(f"{p}: line {ln}: non-numeric value in {r}") from None
-            if len(r) != len(header):
-                raise ManeuverError(f"{p}: line {ln}: {len(r)} values for {len(header)} columns")
-    data = np.array(rows, dtype=float)
-    if data.ndim != 2 or data.shape[0] < 2:
-        raise ManeuverError(f"{p}: needs at least 2 data rows")
-    col = {h: data[:, i] for i, h in enumerate(header)}
-    for h, a in col.items():
-        if not np.all(np.isfinite(a)):
-            raise ManeuverError(f"{p}: column '{h}' contains NaN or infinite values")
-
-    def block(prefix, suffix, default):
-        names = [f"{prefix}_{c}{suffix}" for c in CORNERS]
-        if not any(n in col for n in names):
-            return None
-        return np.column_stack([col.get(n, np.full(data.shape[0], default)) for n in names])
-
     try:
-        return from_table(col["time_s"], col.get("steer_deg"), torque_nm=block("torque", "_nm", 0),
-                          road_m=block("road", "_m", 0), mu=block("mu", "", 1),
-                          speed_kph=speed_kph, duration=duration, name=p.stem)
-    except ManeuverError as e:
-        raise ManeuverError(f"{p}: {e}") from None
+        return CORNERS.index(choice("corner", c, CORNERS))
+    except InputError as e:
+        raise ManeuverError(str(e)) from None
+
+
+def _check_maneuver(fn: str, maneuver) -> None:
+    if not isinstance(maneuver, Maneuver):
+        raise ManeuverTypeError(f"{fn}(): maneuver must be a fullcar Maneuver, got "
+                             f"{type(maneuver).__name__}")
+
+
+def _floats(label: str, values) -> np.ndarray:
+    """``values`` as a float array, or a ManeuverError naming ``label``."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ManeuverError(f"{label} must be an array of numbers: {e}") from None

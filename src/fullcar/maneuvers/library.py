@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from ..errors import choice
 from .core import Maneuver
 from .core import s_turn
 from .core import steady_curve
@@ -56,7 +57,4 @@ NAMES = tuple(_LIBRARY)
 def get(name: str) -> Maneuver:
     """A named thesis maneuver: ``tire-small``, ``tire-large``, ``s-turn``, ``steady-curve``,
     ``integrated``. Its ``.vehicle`` names the preset the thesis uses."""
-    try:
-        return _LIBRARY[name]()
-    except KeyError:
-        raise ValueError(f"unknown maneuver '{name}'; valid: {', '.join(NAMES)}") from None
+    return _LIBRARY[choice("maneuver", name, NAMES)]()

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import root
 
+from ..errors import FullcarError
+from ..errors import InputError
 from ..layouts.plant import H_OMEGA
 from ..layouts.plant import H_U
 from ..layouts.plant import H_V
@@ -42,7 +44,7 @@ _WARP = np.array([1.0, -1.0, -1.0, 1.0])
 _NC = N_CORNERS
 
 
-class EquilibriumError(RuntimeError):
+class EquilibriumError(FullcarError, RuntimeError):
     """The static equilibrium could not be found (the message says why)."""
 
 
@@ -138,5 +140,5 @@ def initial_state(model: str, p: np.ndarray, tire: int, tc: np.ndarray, *, speed
         return x
     if model == "7dof-v":
         return np.zeros(N_STATE_7V)
-    raise ValueError(model)
+    raise InputError(model)
 

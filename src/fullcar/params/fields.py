@@ -11,12 +11,20 @@ import dataclasses
 import math
 from typing import Any
 
+from ..errors import InputError
+from ..errors import InputTypeError
+from ..errors import is_number
 
-class ParameterError(ValueError):
+
+class ParameterError(InputError):
     """A parameter value is missing, of the wrong type, not finite or out of its allowed range.
 
     The message names the source (file or object), the field, the value and the allowed range.
     """
+
+
+class ParameterTypeError(ParameterError, InputTypeError):
+    """A parameter of the wrong type (a string or a table where a number belongs)."""
 
 
 def param(
@@ -63,12 +71,15 @@ def range_text(meta: dict) -> str:
 
 def check_value(source: str, name: str, value: Any, meta: dict) -> float:
     """Return ``value`` as float or raise :class:`ParameterError` naming source, field and range."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(
+    if not is_number(value):
+        raise ParameterTypeError(
             f"{source}: field '{name}' must be a number ({meta['unit']}), "
-            f"got {type(value).__name__} {value!r}"
+            f"got {type(value).__name__} {value!r}; allowed {range_text(meta)} {meta['unit']}"
         )
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # an integer beyond the float range (a TOML literal of 400 digits)
+        v = math.inf if value > 0 else -math.inf
     if not math.isfinite(v):
         raise ParameterError(
             f"{source}: field '{name}' = {v!r} is not finite; allowed range {range_text(meta)} "

@@ -8,6 +8,9 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
+from ..errors import InputError
+from ..errors import text_arg
+from ..fileio import read_text
 from .fields import ParameterError
 from .fields import check_value
 from .vehicles import Vehicle
@@ -58,10 +61,9 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
 def load_vehicle(path: str | Path) -> Vehicle:
     """Read a vehicle TOML file; every bad value is reported with the file and field name."""
     p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"vehicle file not found: {p}")
+    text = read_text(p, "vehicle file")
     try:
-        data = tomllib.loads(p.read_text())
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ParameterError(f"{p}: not valid TOML: {e}") from None
     return vehicle_from_dict(data, source=str(p))
@@ -76,12 +78,21 @@ def vehicle(name: str = "neutral", **overrides: float) -> Vehicle:
 
     Keyword overrides replace fields, e.g. ``vehicle("neutral", friction=0.5)``.
     """
+    text_arg("vehicle name", name, "vehicle()")
     if name in PRESETS:
         text = resources.files("fullcar.params").joinpath(f"presets/{name}.toml").read_text()
         v = vehicle_from_dict(tomllib.loads(text), source=f"preset '{name}'")
     elif Path(name).suffix == ".toml" or Path(name).is_file():
         v = load_vehicle(name)
     else:
-        raise ValueError(f"unknown vehicle '{name}'; valid presets: {', '.join(PRESETS)} "
+        raise InputError(f"unknown vehicle '{name}'; valid presets: {', '.join(PRESETS)} "
                          "or a path to a .toml file")
-    return dataclasses.replace(v, **overrides) if overrides else v
+    if not overrides:
+        return v
+    fields = _param_fields()
+    unknown = sorted(set(overrides) - set(fields))
+    if unknown:
+        raise ParameterError(f"vehicle(): unknown field(s) {unknown}; valid: {', '.join(fields)}")
+    for k, val in overrides.items():
+        check_value(f"vehicle '{name}'", k, val, fields[k].metadata)
+    return dataclasses.replace(v, **overrides)

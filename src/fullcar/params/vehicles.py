@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..fileio import write_text
 from ..units import STANDARD_GRAVITY as GRAVITY
 from .fields import ParameterError
 from .fields import describe
@@ -23,6 +24,11 @@ from .fields import validate_dataclass
 
 THESIS_WHEEL_NUMBER = {"fr": 1, "fl": 2, "rl": 3, "rr": 4}
 """Thesis wheel numbering of each corner (section 2.1)."""
+BODY_HZ = (0.5, 20.0)
+"""Allowed sprung-mass natural frequency per corner, Hz (passenger cars 1-1.5, race cars 3-5,
+rigid test idealisations to 20)."""
+HOP_HZ = (2.0, 200.0)
+"""Allowed wheel-hop frequency per corner, Hz (passenger cars 10-15)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,10 +96,12 @@ class Vehicle:
     )
     # --- suspension ---
     spring_front: float = param(
-        unit="N/m", doc="front suspension stiffness per corner", lo=0, lo_open=True, symbol="k_1,2"
+        unit="N/m", doc="front suspension stiffness per corner", lo=0, lo_open=True, hi=1e7,
+        symbol="k_1,2",
     )
     spring_rear: float = param(
-        unit="N/m", doc="rear suspension stiffness per corner", lo=0, lo_open=True, symbol="k_3,4"
+        unit="N/m", doc="rear suspension stiffness per corner", lo=0, lo_open=True, hi=1e7,
+        symbol="k_3,4",
     )
     damper_front: float = param(
         unit="N s/m", doc="front suspension damping per corner", lo=0, symbol="b_1,2"
@@ -106,10 +114,12 @@ class Vehicle:
         unit="m", doc="unloaded tire radius", lo=0, lo_open=True, hi=2, symbol="r_o"
     )
     tire_stiffness_front: float = param(
-        unit="N/m", doc="front tire vertical stiffness", lo=0, lo_open=True, symbol="k_t1,2"
+        unit="N/m", doc="front tire vertical stiffness", lo=0, lo_open=True, hi=1e8,
+        symbol="k_t1,2",
     )
     tire_stiffness_rear: float = param(
-        unit="N/m", doc="rear tire vertical stiffness", lo=0, lo_open=True, symbol="k_t3,4"
+        unit="N/m", doc="rear tire vertical stiffness", lo=0, lo_open=True, hi=1e8,
+        symbol="k_t3,4",
     )
     cornering_stiffness_front: float = param(
         unit="N/rad", doc="linear-tire cornering stiffness per front tire", lo=0, lo_open=True,
@@ -179,6 +189,30 @@ class Vehicle:
                     f"vehicle '{self.name}': static {axle} tire deflection {defl:g} m exceeds the "
                     f"tire radius {self.tire_radius:g} m; raise tire_stiffness_{axle}"
                 )
+        self._check_frequencies(src)
+
+    def _check_frequencies(self, src: str) -> None:
+        """Refuse suspensions no car has: a body natural frequency sqrt(k_i / m_i) outside
+        BODY_HZ (static deflection g / omega^2 between 0.6 mm and 1 m; a spring entered in kN/m
+        gives 0.05 Hz) and a wheel-hop frequency sqrt((k_i + k_ti) / m_ui) outside HOP_HZ."""
+        g = self.gravity
+        defl = self.static_suspension_deflection
+        hop = np.sqrt((self.springs + self.tire_stiffnesses) / self.unsprung_masses)
+        for i, axle in ((0, "front"), (2, "rear")):
+            f_body = math.sqrt(g / defl[i]) / (2 * math.pi)
+            if not BODY_HZ[0] <= f_body <= BODY_HZ[1]:
+                raise ParameterError(
+                    f"{src}: spring_{axle} = {self.springs[i]:g} N/m gives a body natural "
+                    f"frequency of {f_body:.3g} Hz (static suspension deflection "
+                    f"{defl[i]:.3g} m); allowed [{BODY_HZ[0]:g}, {BODY_HZ[1]:g}] Hz. Springs are "
+                    "in N/m (32.5 kN/m = 32500)")
+            f_hop = hop[i] / (2 * math.pi)
+            if not HOP_HZ[0] <= f_hop <= HOP_HZ[1]:
+                raise ParameterError(
+                    f"{src}: {axle} wheel-hop frequency sqrt((spring + tire_stiffness) / "
+                    f"unsprung_mass) / 2 pi = {f_hop:.3g} Hz is out of range; allowed "
+                    f"[{HOP_HZ[0]:g}, {HOP_HZ[1]:g}] Hz (check tire_stiffness_{axle}, "
+                    f"unsprung_mass_{axle})")
 
     # ------------------------------------------------------------------ derived quantities
     @property
@@ -356,11 +390,7 @@ class Vehicle:
 
     def to_toml(self, path: str | Path, *, overwrite: bool = False) -> Path:
         """Write the vehicle as TOML. Refuses to overwrite an existing file unless asked."""
-        p = Path(path)
-        if p.exists() and not overwrite:
-            raise FileExistsError(f"{p} exists; pass overwrite=True to replace it")
-        p.write_text(_to_toml_text(self))
-        return p
+        return write_text(path, _to_toml_text(self), overwrite=overwrite)
 
     @classmethod
     def parameters(cls) -> list[dict]:

@@ -13,6 +13,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..errors import OutputExistsError
+from ..fileio import atomic_path
+
 _DEG_SIGNALS = ("roll", "pitch", "yaw", "beta", "steer", "alpha", "roll_ref", "pitch_ref")
 _DEGS_SIGNALS = ("yaw_rate", "roll_rate", "pitch_rate", "yaw_rate_ref")
 
@@ -57,6 +60,14 @@ def plot_signals(res, names=None, *, ax=None, label=None):
     return fig
 
 
+def _save(fig, path, dpi: int) -> None:
+    """Write ``fig`` to ``path`` atomically (format from the suffix, PNG by default)."""
+    p = Path(path)
+    fmt = p.suffix.lstrip(".").lower() or "png"
+    with atomic_path(p) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=fmt)
+
+
 def save_signals(res, names, path, *, title: str = "") -> Path:
     """The figure of :func:`plot_signals`, written to ``path`` without pyplot."""
     names = _names(names)
@@ -65,7 +76,7 @@ def save_signals(res, names, path, *, title: str = "") -> Path:
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    _save(fig, path, 100)
     return Path(path)
 
 
@@ -101,7 +112,7 @@ def compare(results: dict, names, *, title: str = "", refs: dict | None = None, 
         fig.suptitle(title)
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path, dpi=110)
+        _save(fig, path, 110)
     return fig
 
 
@@ -125,8 +136,8 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
     def save(fig, name):
         p = out / name
         if p.exists() and not overwrite:
-            raise FileExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
-        fig.savefig(p, dpi=110)
+            raise OutputExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
+        _save(fig, p, 110)
         paths.append(p)
 
     curves = (
@@ -194,7 +205,7 @@ def plot_stability_map(smap, path, *, title: str = ""):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save(fig, path, 110)
     return path
 
 
@@ -210,5 +221,5 @@ def bar_metrics(values: dict, path, *, title: str, ylabel: str):
     ax.set_title(title)
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save(fig, path, 110)
     return path

@@ -8,6 +8,8 @@ import time
 import traceback
 from pathlib import Path
 
+from ..errors import InputError
+from ..fileio import write_text
 from .experiments import EXPERIMENTS
 from .experiments import Outcome
 from .html import write_index
@@ -23,14 +25,17 @@ def _merge(dst: dict, src: dict) -> None:
 
 def reproduce(out, *, only=None, quick: bool = False, grid=(41, 41), log=print) -> dict:
     """Run the experiments (all, or the names in ``only``) into ``out``; write ``index.html``
-    and ``metrics.json``. An experiment that fails is reported in the page and the returned
-    summary (``failed``), and the others still run."""
+    and ``metrics.json`` last (an earlier report's are removed first, so an interrupted run
+    leaves no page that looks complete). An experiment that fails is reported in the page and
+    the returned summary (``failed``), and the others still run."""
     names = list(EXPERIMENTS) if not only else list(only)
     unknown = [n for n in names if n not in EXPERIMENTS]
     if unknown:
-        raise ValueError(f"unknown experiment(s) {unknown}; valid: {', '.join(EXPERIMENTS)}")
+        raise InputError(f"unknown experiment(s) {unknown}; valid: {', '.join(EXPERIMENTS)}")
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
+    for stale in ("index.html", "metrics.json"):  # written last: absent until the run completes
+        (outdir / stale).unlink(missing_ok=True)
     outcomes: list[Outcome] = []
     metrics: dict = {}
     t_all = time.perf_counter()
@@ -52,7 +57,7 @@ def reproduce(out, *, only=None, quick: bool = False, grid=(41, 41), log=print) 
         _merge(metrics, {k: v for k, v in o.metrics.items() if k != "_wall_s"})
         outcomes.append(o)
         log(f"      {o.verdict} ({time.perf_counter() - t0:.1f} s)")
-    (outdir / "metrics.json").write_text(json.dumps(metrics, indent=2, sort_keys=True))
+    write_text(outdir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True))
     wall = time.perf_counter() - t_all
     write_index(outdir / "index.html", outcomes, wall_s=wall, quick=quick)
     failed = [o.name for o in outcomes if o.verdict == "failed"]

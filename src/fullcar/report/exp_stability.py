@@ -8,6 +8,7 @@ import numpy as np
 
 from ..analysis import StabilityCriterion
 from ..analysis import stability_map
+from ..fileio import atomic_path
 from ..params import vehicle
 from .common import Outcome
 from .common import judge
@@ -96,12 +97,12 @@ def exp_stability(out, quick: bool, grid=(41, 41), progress=None) -> Outcome:
         plot_stability_map(sm, out / name, title=f"Fig. {fig}: {label}, 50 km/h, "
                            f"{100 * sm.stable_fraction:.0f} % stable, main configuration")
         o.figures.append(name)
-        np.savetxt(out / f"stability_{base}.csv",
-                   np.column_stack([np.repeat(sm.yaw_rates, sm.lateral_velocities.size),
-                                    np.tile(sm.lateral_velocities, sm.yaw_rates.size),
-                                    sm.stable.ravel().astype(int)]),
-                   delimiter=",", header="yaw_rate [rad/s],lateral_velocity [m/s],stable",
-                   comments="")
+        with atomic_path(out / f"stability_{base}.csv") as tmp:
+            np.savetxt(tmp, np.column_stack([np.repeat(sm.yaw_rates, sm.lateral_velocities.size),
+                                             np.tile(sm.lateral_velocities, sm.yaw_rates.size),
+                                             sm.stable.ravel().astype(int)]),
+                       delimiter=",", header="yaw_rate [rad/s],lateral_velocity [m/s],stable",
+                       comments="")
         o.csvs.append(f"stability_{base}.csv")
     frac = met["stable_fraction"]
     bar_metrics({k: 100 * v for k, v in frac.items()}, out / "stability_fractions.png",

@@ -8,6 +8,7 @@ from datetime import UTC
 from datetime import datetime
 
 from .._version import __version__
+from ..fileio import write_text
 from .configs import MAIN
 
 _CSS = """
@@ -98,4 +99,4 @@ def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
                          + "</p>")
         parts.append("</section>")
     parts.append("</body></html>")
-    path.write_text("\n".join(parts))
+    write_text(path, "\n".join(parts))

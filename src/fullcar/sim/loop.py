@@ -13,6 +13,7 @@ from numba import prange
 from ..control.step import control_step
 from ..layouts.control import N_COUT
 from ..layouts.control import N_CSTATE
+from ..layouts.plant import N_CORNERS
 from ..layouts.run import RC_CTRL
 from ..layouts.run import RC_DEC
 from ..layouts.run import RC_MODEL
@@ -20,6 +21,7 @@ from ..layouts.run import RC_NOUT
 from ..layouts.run import RC_NSUB
 from ..layouts.run import RC_TIRE
 from ..layouts.run import SET_DT
+from ..layouts.signals import G_SUSP
 from ..layouts.signals import N_SIG
 from ..models.dispatch import rhs
 from .expstep import auto_substeps
@@ -65,6 +67,7 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
     cs = np.zeros(N_CSTATE)
     cout = np.zeros(N_COUT)
     row = np.empty(N_SIG)
+    ref = np.zeros(N_CORNERS)
     lift = 0
     init_record(rec, nout)
     out[:] = np.nan
@@ -82,7 +85,10 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
             out[k // dec] = row
             xout[k // dec] = x
         accumulate(k, row, rec)
-        kind, value, lift = validity(model, x, row, settings, lift, dt)
+        if k == 0:
+            for i in range(N_CORNERS):
+                ref[i] = row[G_SUSP + i]
+        kind, value, lift = validity(model, x, row, ref, p, settings, lift, dt)
         if kind != EV_NONE:
             stop(rec, kind, t, value, k)
             return

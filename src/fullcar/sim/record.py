@@ -34,9 +34,12 @@ from ..layouts.run import E_TIME
 from ..layouts.run import E_VALUE
 from ..layouts.run import EV_LIFTOFF
 from ..layouts.run import EV_NAN
+from ..layouts.run import EV_NEGATIVE_LOAD
 from ..layouts.run import EV_NONE
+from ..layouts.run import EV_OVERSPEED
 from ..layouts.run import EV_PITCH
 from ..layouts.run import EV_ROLL
+from ..layouts.run import EV_TRAVEL
 from ..layouts.run import MT_COUNT
 from ..layouts.run import MT_FINAL_TIME
 from ..layouts.run import MT_FINAL_U
@@ -53,8 +56,11 @@ from ..layouts.run import MT_MIN_SPEED
 from ..layouts.run import MT_SUM_BETA2
 from ..layouts.run import N_RECORD
 from ..layouts.run import SET_LIFTOFF_TIME
+from ..layouts.run import SET_NEG_LOAD
 from ..layouts.run import SET_PITCH
 from ..layouts.run import SET_ROLL
+from ..layouts.run import SET_TRAVEL
+from ..layouts.run import SET_WHEEL_SPEED
 from ..layouts.signals import G_ALPHA
 from ..layouts.signals import G_AX
 from ..layouts.signals import G_AX_IMU
@@ -69,6 +75,7 @@ from ..layouts.signals import G_FZ
 from ..layouts.signals import G_KAPPA
 from ..layouts.signals import G_MX
 from ..layouts.signals import G_MY
+from ..layouts.signals import G_OMEGA
 from ..layouts.signals import G_PITCH
 from ..layouts.signals import G_PITCH_RATE
 from ..layouts.signals import G_PITCH_RATE_BODY
@@ -80,6 +87,7 @@ from ..layouts.signals import G_ROLL_REF
 from ..layouts.signals import G_SPEED
 from ..layouts.signals import G_STEER
 from ..layouts.signals import G_SURFACE
+from ..layouts.signals import G_SUSP
 from ..layouts.signals import G_TIME
 from ..layouts.signals import G_TORQUE
 from ..layouts.signals import G_TORQUE_CMD
@@ -92,7 +100,9 @@ from ..layouts.signals import MAP_SIGNAL
 from ..layouts.signals import MAP_STATE
 from ..layouts.signals import N_SIG
 from ..layouts.signals import STATE_SIGNALS
+from ..models.dispatch import MODEL_7V
 from ..models.dispatch import MODEL_14
+from ..params.packed import P_RO
 
 
 @njit(cache=True)
@@ -197,11 +207,15 @@ def accumulate(k, row, rec):
 
 
 @njit(cache=True)
-def validity(model, x, row, settings, lift, dt):
+def validity(model, x, row, ref, p, settings, lift, dt):
     """Check one sample against the model's validity: a non-finite state, |roll| or |pitch|
-    beyond the limits (``SET_ROLL``, ``SET_PITCH``), a wheel without load for longer than
-    ``SET_LIFTOFF_TIME`` (14-DOF; ``lift`` counts the samples so far). Returns (event code,
-    value: the state index, the angle in rad or the corner index, updated lift count)."""
+    beyond the limits (``SET_ROLL``, ``SET_PITCH``), a wheel circumferential speed r_o |omega|
+    beyond ``SET_WHEEL_SPEED``, a suspension deflection more than ``SET_TRAVEL`` from the
+    first sample's (ref (N_CORNERS,), the static position), a negative tire load in the linear
+    vertical plant (whose tire would pull the wheel down; unless ``SET_NEG_LOAD`` = 0), and a
+    wheel without load for longer than ``SET_LIFTOFF_TIME`` (14-DOF; ``lift`` counts the
+    samples so far). Returns (event code, value: the state index, the angle in rad or the
+    corner index, updated lift count)."""
     for c in range(x.size):
         if not math.isfinite(x[c]):
             return EV_NAN, float(c), lift
@@ -209,6 +223,15 @@ def validity(model, x, row, settings, lift, dt):
         return EV_ROLL, row[G_ROLL], lift
     if abs(row[G_PITCH]) > settings[SET_PITCH]:
         return EV_PITCH, row[G_PITCH], lift
+    for i in range(N_CORNERS):
+        w = row[G_OMEGA + i]
+        if w == w and abs(w) * p[P_RO] > settings[SET_WHEEL_SPEED]:
+            return EV_OVERSPEED, float(i), lift
+        d = row[G_SUSP + i] - ref[i]
+        if d == d and abs(d) > settings[SET_TRAVEL]:
+            return EV_TRAVEL, float(i), lift
+        if model == MODEL_7V and row[G_FZ + i] < 0.0 and settings[SET_NEG_LOAD] > 0.0:
+            return EV_NEGATIVE_LOAD, float(i), lift
     if model == MODEL_14:
         airborne = False
         value = 0.0

@@ -9,15 +9,20 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
+from ..errors import UnknownNameError
+from ..fileio import atomic_path
+from ..fileio import output_path
 from ..layouts import signals as S
 from ..layouts.core import CORNERS
 
 
 @dataclass(frozen=True)
 class Event:
-    """Something that stopped a run: ``kind`` (nan, roll_limit, pitch_limit, wheel_liftoff),
-    ``time`` (s) and ``values`` (what was exceeded, SI: ``angle`` in rad for the roll and pitch
-    limits, ``state`` or ``corner`` by name)."""
+    """Something that stopped a run: ``kind`` (nan, roll_limit, pitch_limit, wheel_liftoff,
+    negative_load, wheel_overspeed, suspension_travel; :class:`fullcar.Limits` sets the
+    limits), ``time`` (s) and ``values`` (what was exceeded, SI: ``angle`` in rad for the roll
+    and pitch limits, ``state`` or ``corner`` by name)."""
 
     time: float
     kind: str
@@ -67,7 +72,8 @@ class SimResult:
         try:
             return self.signals[name]
         except KeyError:
-            raise KeyError(f"no signal '{name}'; available: {', '.join(self.signals)}") from None
+            raise UnknownNameError(f"no signal {name!r}; available: "
+                                   f"{', '.join(self.signals)}") from None
 
     def __contains__(self, name: str) -> bool:
         return name in self.signals
@@ -89,33 +95,66 @@ class SimResult:
 
         return pd.DataFrame(self.signals).set_index("time")
 
+    def _need_history(self, what: str) -> None:
+        if self.time.size == 0:
+            raise InputError(f"{what}: this run kept no time history (log='metrics'); run with "
+                             "log='full' or log=n, or read res.metrics")
+
     def to_csv(self, path, *, overwrite: bool = False) -> Path:
-        """Write all signals as CSV with a ``name [unit]`` header."""
-        p = _target(path, overwrite)
+        """Write all signals as CSV with a ``name [unit]`` header, atomically (an interrupted
+        write leaves no file)."""
+        self._need_history("to_csv()")
+        p = output_path(path, overwrite)
         names = list(self.signals)
         data = np.column_stack([self.signals[n] for n in names])
         header = ",".join(f"{n} [{S.UNITS[n]}]" for n in names)
-        np.savetxt(p, data, delimiter=",", header=header, comments="", fmt="%.10g")
+        with atomic_path(p) as tmp:
+            np.savetxt(tmp, data, delimiter=",", header=header, comments="", fmt="%.10g")
         return p
 
     def to_mat(self, path, *, overwrite: bool = False) -> Path:
-        """Write all signals, units and metadata as a MATLAB .mat file."""
+        """Write all signals, units and metadata as a MATLAB .mat file, atomically."""
         from scipy.io import savemat
 
-        p = _target(path, overwrite)
-        savemat(p, {"signals": self.signals, "units": self.units,
-                    "meta": json.dumps(self.meta, default=str)})
+        self._need_history("to_mat()")
+        p = output_path(path, overwrite)
+        with atomic_path(p) as tmp, open(tmp, "wb") as fh:
+            savemat(fh, {"signals": self.signals, "units": self.units,
+                         "meta": json.dumps(self.meta, default=str)})
         return p
 
     def plot(self, names=None, *, ax=None):
-        """Plot signals over time (see :func:`fullcar.plotting.plot_signals`)."""
+        """Plot signals over time (a name or a list of names; see
+        :func:`fullcar.plotting.plot_signals`)."""
+        self._need_history("plot()")
         if _PLOTTER is None:  # pragma: no cover - set when the fullcar package is imported
             raise RuntimeError("no plotter installed; use fullcar.plotting.plot_signals")
+        if isinstance(names, str):
+            names = [names]
+        if names is not None:
+            for n in names:
+                self[n]
         return _PLOTTER(self, names, ax=ax)
 
     def summary(self) -> dict:
-        """Small JSON-able summary: final speed, peaks, events."""
-        out = {"t_end_s": float(self.time[-1]), "events": [str(e) for e in self.events]}
+        """Small JSON-able summary: final speed, peaks, events (from the per-run metrics when
+        the run kept no time history, ``log='metrics'``)."""
+        out = {"events": [str(e) for e in self.events]}
+        if self.time.size == 0:
+            m = self.metrics
+            out["t_end_s"] = m.get("final_time", float("nan"))
+            for n, key in (("speed", None), ("yaw_rate", "final_yaw_rate"), ("beta", None),
+                           ("ay", None), ("roll", None), ("pitch", None)):
+                if key in m:
+                    out[f"{n}_final"] = m[key]
+                if f"max_abs_{n}" in m:
+                    out[f"{n}_peak_abs"] = m[f"max_abs_{n}"]
+            if "final_u" in m:
+                out["speed_final"] = float(np.hypot(m["final_u"], m["final_v"]))
+            if "max_speed" in m:
+                out["speed_peak_abs"] = m["max_speed"]
+            return out
+        out["t_end_s"] = float(self.time[-1])
         for n in ("speed", "yaw_rate", "beta", "ay", "roll", "pitch"):
             if n in self.signals:
                 a = self.signals[n]
@@ -133,14 +172,6 @@ def set_plotter(fn) -> None:
     """Install ``fn(result, names, ax=None) -> figure`` as the plotter of :meth:`SimResult.plot`."""
     global _PLOTTER
     _PLOTTER = fn
-
-
-def _target(path, overwrite: bool) -> Path:
-    p = Path(path)
-    if p.exists() and not overwrite:
-        raise FileExistsError(f"{p} exists; pass overwrite=True to replace it")
-    p.parent.mkdir(parents=True, exist_ok=True)
-    return p
 
 
 class BatchResult(list):

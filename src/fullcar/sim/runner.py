@@ -7,20 +7,20 @@ Python here configures and validates; all arithmetic runs in the compiled kernel
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from .._version import __version__
 from ..control import deterministic_preview
 from ..control import resolve_control
+from ..errors import Bound
+from ..errors import InputError
+from ..errors import InputTypeError
+from ..errors import choice
 from ..layouts import run as LR
 from ..layouts.core import CORNERS
 from ..layouts.plant import H_OMEGA
 from ..layouts.plant import N_CORNERS
-from ..layouts.plant import N_STATE_7H
-from ..layouts.plant import N_STATE_7V
-from ..layouts.plant import N_STATE_14
 from ..layouts.plant import OMEGA
 from ..layouts.plant import STATE_7H
 from ..layouts.plant import STATE_7V
@@ -41,6 +41,16 @@ from ..params.packed import pack_vehicle
 from ..tires import TIRE_LINEAR
 from ..tires import TIRE_LINEAR_FIXED
 from ..tires import resolve_tire
+from .checks import DT
+from .checks import NX
+from .checks import SLIP_SPEED
+from .checks import STABILITY_LIMIT
+from .checks import Limits
+from .checks import check_budget
+from .checks import check_initial
+from .checks import check_schedule
+from .checks import check_torques
+from .checks import log_decimation
 from .expstep import stiff_rate
 from .inputs import road_velocity_samples
 from .integrators import METHODS
@@ -53,27 +63,14 @@ from .results import SimResult
 
 __all__ = ["MODELS", "MODEL_DOCS", "Limits", "max_stable_step", "simulate"]
 
-_NX = {"14dof": N_STATE_14, "7dof-h": N_STATE_7H, "7dof-v": N_STATE_7V}
+_NX = NX
 _STATE_NAMES = {"14dof": STATE_14.names, "7dof-h": STATE_7H.names, "7dof-v": STATE_7V.names}
 
-MAX_DT = 0.05
 _CHUNK = 512  # runs per chunk for metrics-only batches with controllers
-STABILITY_LIMIT = 2.5  # |h lambda| allowed for RK4 (real-axis limit 2.785)
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Validity limits that stop a run with an event (SI): roll and pitch magnitude (rad) and how
-    long a wheel may stay off the ground (s)."""
-
-    roll: float = math.radians(25.0)
-    pitch: float = math.radians(15.0)
-    liftoff_time: float = 0.5
 
 
 def _choice(name: str, value, valid) -> None:
-    if value not in valid:
-        raise ValueError(f"unknown {name} '{value}'; valid: {', '.join(map(str, valid))}")
+    choice(name, value, valid, "simulate()")
 
 
 def _lateral_coef(vehicle: Vehicle, tire_code: int, tire_model) -> float:
@@ -103,7 +100,9 @@ def _settings(vehicles, model: str, tire_code: int, tire_model, limits: Limits,
     figures of the sub-step schedule (the largest over the batch's vehicles)."""
     return LR.RUN_SETTINGS.pack({
         "dt": float(dt), "roll": limits.roll, "pitch": limits.pitch,
-        "liftoff_time": limits.liftoff_time,
+        "liftoff_time": limits.liftoff_time, "wheel_speed": limits.wheel_speed,
+        "travel": limits.suspension_travel,
+        "neg_load": 0.0 if limits.allow_negative_load else 1.0,
         "lat_coef": 0.0 if model == "7dof-v" else max(
             _lateral_coef(v, tire_code, tire_model) for v in vehicles),
         "rate0": 0.0 if model == "7dof-h" else max(_vertical_rate(v) for v in vehicles),
@@ -121,43 +120,22 @@ def max_stable_step(vehicle: Vehicle, *, model: str = "14dof", tire="pacejka",
     return STABILITY_LIMIT / stiff_rate(MODELS[model], float(speed), float(slip_speed), st)
 
 
-def _log_decimation(log) -> int:
-    if log == "full":
-        return 1
-    if log == "metrics":
-        return 0
-    if isinstance(log, int) and not isinstance(log, bool) and log >= 1:
-        return log
-    raise ValueError(f"log = {log!r} is not valid; use 'full', 'metrics' or an int >= 1")
-
-
-_INITIAL_KEYS = ("speed", "lateral_velocity", "yaw_rate",
-                 *[f"omega_{c}" for c in CORNERS], *[f"kappa_{c}" for c in CORNERS])
-"""Keys of ``simulate(initial=...)``."""
-
-
 def _initial_wheels(model, x, p, ini) -> None:
     """Apply ``omega_<corner>`` (rad/s) or ``kappa_<corner>`` (slip ratio, eq. 28, in [-1, 1)) of
     ``initial`` to the free-rolling initial wheel spins of x, in place."""
     if model == "7dof-v":
         bad = [k for k in ini if k.startswith(("omega_", "kappa_"))]
         if bad:
-            raise ValueError(f"initial {bad}: the 7dof-v model has no wheel spins")
+            raise InputError(f"initial {bad}: the 7dof-v model has no wheel spins")
         return
     io = OMEGA if model == "14dof" else H_OMEGA
     for i, c in enumerate(CORNERS):
         if f"omega_{c}" in ini and f"kappa_{c}" in ini:
-            raise ValueError(f"initial: give omega_{c} or kappa_{c}, not both")
+            raise InputError(f"initial: give omega_{c} or kappa_{c}, not both")
         if f"omega_{c}" in ini:
-            w = float(ini[f"omega_{c}"])
-            if not (math.isfinite(w) and abs(w) <= 1000.0):
-                raise ValueError(f"initial omega_{c} = {w!r} rad/s is out of range; allowed "
-                                 "[-1000, 1000] rad/s")
-            x[io + i] = w
+            x[io + i] = float(ini[f"omega_{c}"])
         elif f"kappa_{c}" in ini:
             k = float(ini[f"kappa_{c}"])
-            if not (math.isfinite(k) and -1.0 <= k < 1.0):
-                raise ValueError(f"initial kappa_{c} = {k!r} is out of range; allowed [-1, 1)")
             # free rolling gives R omega = u_w; kappa = (R omega - u_w) / max(|R omega|, |u_w|)
             x[io + i] *= 1.0 / (1.0 - k) if k >= 0.0 else 1.0 + k
 
@@ -170,14 +148,7 @@ def _initial_states(model, P, tcode, tc, maneuver, inits) -> tuple[np.ndarray, l
     speeds = []
     for b, ini in enumerate(inits):
         sp = float(ini.get("speed", maneuver.speed))
-        if not (math.isfinite(sp) and sp >= 0):
-            raise ValueError(f"initial speed = {sp!r} m/s must be >= 0")
         speeds.append(sp)
-        for key, lim in (("lateral_velocity", 50.0), ("yaw_rate", 50.0)):
-            val = float(ini.get(key, 0.0))
-            if not (math.isfinite(val) and abs(val) <= lim):
-                raise ValueError(f"initial {key} = {val!r} is out of range; allowed "
-                                 f"[-{lim:g}, {lim:g}]")
         X0[b] = initial_state(model, P[b], tcode, tc, speed=sp,
                               lateral_velocity=float(ini.get("lateral_velocity",
                                                              maneuver.lateral_velocity)),
@@ -192,12 +163,13 @@ def _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed) -> 
     if substeps is None:
         return 0
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
-        raise ValueError(f"substeps = {substeps!r} must be an integer >= 1")
+        raise InputError(f"substeps = {substeps!r} must be an integer >= 1")
+    Bound(1, 1e6, integer=True).check("substeps", substeps, "simulate()")
     h = dt / substeps
     hmax = min(max_stable_step(v, model=model, tire=tire, speed=sp, slip_speed=slip_speed)
                for v, sp in zip(vehicles, speeds, strict=True))
     if h > hmax:
-        raise ValueError(
+        raise InputError(
             f"dt / substeps = {h:g} s is too large for stability at the initial speed; "
             f"allowed (0, {hmax:.3g}] s (raise substeps to >= {math.ceil(dt / hmax)} or "
             "leave substeps=None for automatic sub-stepping)")
@@ -255,28 +227,29 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     _choice("model", model, MODELS)
     _choice("method", method, METHODS)
     tire_name, tcode, tm = resolve_tire(tire)
-    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) \
-            or not (0 < dt <= MAX_DT):
-        raise ValueError(f"dt = {dt!r} s is out of range; allowed (0, {MAX_DT}] s")
+    dt = DT.check("dt", dt, "simulate()")
     if not isinstance(maneuver, Maneuver):
-        raise TypeError(f"maneuver must be a fullcar Maneuver, got {type(maneuver).__name__}")
-    if not (0 < slip_speed <= 10):
-        raise ValueError(f"slip_speed = {slip_speed!r} m/s is out of range; allowed (0, 10] m/s")
+        raise InputTypeError(f"maneuver must be a fullcar Maneuver, got {type(maneuver).__name__}")
+    slip_speed = SLIP_SPEED.check("slip_speed", slip_speed, "simulate()")
+    if limits is not None and not isinstance(limits, Limits):
+        raise InputTypeError(f"limits must be a fullcar Limits, got {type(limits).__name__}")
     limits = limits or Limits()
-    dec = _log_decimation(log)
+    dec = log_decimation(log)
     vehicles = vehicle if isinstance(vehicle, (list, tuple)) else [vehicle]
+    if not vehicles:
+        raise InputError("simulate(): the vehicle list is empty")
     for v in vehicles:
         if not isinstance(v, Vehicle):
-            raise TypeError(f"vehicle must be a fullcar Vehicle, got {type(v).__name__}")
-    inits = initial if isinstance(initial, (list, tuple)) else [initial or {}]
+            raise InputTypeError(f"vehicle must be a fullcar Vehicle, got {type(v).__name__}")
+        check_torques(v, maneuver)
+    inits = initial if isinstance(initial, (list, tuple)) else [{} if initial is None else initial]
+    if not inits:
+        raise InputError("simulate(): the initial list is empty")
     for ini in inits:
-        unknown = set(ini) - set(_INITIAL_KEYS)
-        if unknown:
-            raise ValueError(f"unknown initial keys {sorted(unknown)}; valid: "
-                             f"{', '.join(_INITIAL_KEYS)}")
+        check_initial(ini)
     nb = max(len(vehicles), len(inits))
     if len(vehicles) not in (1, nb) or len(inits) not in (1, nb):
-        raise ValueError("vehicle and initial lists must have the same length (or length 1)")
+        raise InputError("vehicle and initial lists must have the same length (or length 1)")
     batch = isinstance(vehicle, (list, tuple)) or isinstance(initial, (list, tuple))
     vehicles = vehicles * (nb // len(vehicles))
     inits = inits * (nb // len(inits))
@@ -294,13 +267,15 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
             r.meta["run"] = i
         return parts
     if model == "7dof-v" and len({id(v) for v in vehicles}) > 1:
-        raise ValueError("a 7dof-v batch over several vehicles is not supported; run them apart")
+        raise InputError("a 7dof-v batch over several vehicles is not supported; run them apart")
     tc = tm.coefficients
     nout = int(round(maneuver.duration / dt)) + 1
+    check_budget(nb, nout, dec, model, control, limits)
     P = np.stack([pack_vehicle(v, slip_speed) for v in vehicles])
     P[:, P_FRICTION] *= tm.mu
     X0, speeds = _initial_states(model, P, tcode, tc, maneuver, inits)
     settings = _settings(vehicles, model, tcode, tm, limits, dt)
+    check_schedule(settings, model, dt, slip_speed, limits)
     nsub = _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed)
     statics = ([(X0[b, XS : XS + N_CORNERS].copy(), X0[b, XT : XT + N_CORNERS].copy())
                 for b in range(nb)] if model == "14dof" else None)
@@ -315,7 +290,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
             "slip_speed": slip_speed, "version": __version__}
     if method != "rk4":
         if ctrl_code != 0:
-            raise ValueError(f"method '{method}' runs the plant only; use method='rk4' with "
+            raise InputError(f"method '{method}' runs the plant only; use method='rk4' with "
                              "controllers")
         results = [solve_ivp_run(MODELS[model], tcode, X0[b], P[b], tc, lin, maneuver, dt, nout,
                                  method) for b in range(nb)]
@@ -369,6 +344,13 @@ def _event(model: str, rec: np.ndarray) -> list[Event]:
     return [Event(float(rec[LR.E_TIME]), LR.EVENT_KINDS[kind], vals)]
 
 
+_METRIC_SIGNAL = {"max_abs_roll": "roll", "max_abs_pitch": "pitch",
+                  "max_abs_yaw_rate": "yaw_rate", "max_speed": "u", "min_speed": "u",
+                  "final_u": "u", "final_v": "v", "final_yaw_rate": "yaw_rate",
+                  "max_abs_beta": "v", "beta_rms": "v", "max_abs_ay": "ay"}
+"""The signal each metric is computed from (absent from a plant without it)."""
+
+
 def _make_result(model, out, xout, rec, meta, vname, dec) -> SimResult:
     nsim = int(rec[LR.E_NVALID])
     names = MODEL_SIGNALS[model]
@@ -383,6 +365,9 @@ def _make_result(model, out, xout, rec, meta, vname, dec) -> SimResult:
     if rec[LR.MT_COUNT] > 0:
         metrics = {k: float(v) for k, v in zip(LR.METRIC_NAMES, rec[MT_SLICE], strict=True)}
         metrics["beta_rms"] = float(np.sqrt(metrics.pop("sum_beta2") / metrics["count"]))
+        for k, sig in _METRIC_SIGNAL.items():  # metrics of signals the plant does not have
+            if sig not in names:
+                metrics.pop(k, None)
     meta["vehicle"] = vname
     meta["log"] = "metrics" if dec == 0 else ("full" if dec == 1 else f"every {dec}")
     return SimResult(signals, states, _STATE_NAMES[model], _event(model, rec), meta, metrics)

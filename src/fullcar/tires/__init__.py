@@ -1,6 +1,8 @@
 """Tire models: linear (eqs. 26-27, with or without the load scaling), Pacejka '89 (eqs. 35-42),
 combined slip (eqs. 43-46)."""
 
+from ..errors import InputError
+from ..errors import InputTypeError
 from .kernels import TIRE_COMBINED
 from .kernels import TIRE_LINEAR
 from .kernels import TIRE_LINEAR_FIXED
@@ -31,15 +33,15 @@ def resolve_tire(tire) -> tuple[str, int, Pacejka89]:
     vehicle (``cornering_stiffness_*``, ``longitudinal_stiffness_*``), so it is named."""
     if isinstance(tire, str):
         if tire not in TIRE_MODELS:
-            raise ValueError(f"unknown tire '{tire}'; valid: {', '.join(TIRE_MODELS)} or a "
+            raise InputError(f"unknown tire '{tire}'; valid: {', '.join(TIRE_MODELS)} or a "
                              "Pacejka89 object")
         return tire, TIRE_MODELS[tire], Pacejka89(combined=tire == "combined")
     if isinstance(tire, Pacejka89):
         return tire.name, tire.kernel_code, tire
     if isinstance(tire, LinearTire):
-        raise TypeError("tire: a LinearTire object is for standalone use; in a simulation the "
+        raise InputTypeError("tire: a LinearTire object is for standalone use; in a simulation the "
                         "linear tire takes the vehicle's stiffness fields: pass tire='linear'")
-    raise TypeError(f"tire must be a name ({', '.join(TIRE_MODELS)}) or a Pacejka89 object, "
+    raise InputTypeError(f"tire must be a name ({', '.join(TIRE_MODELS)}) or a Pacejka89 object, "
                     f"got {type(tire).__name__}")
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from ..errors import InputError
 from ..layouts.tire import COEFFS_X
 from ..layouts.tire import COEFFS_Y
 from ..layouts.tire import N_COEFFS
@@ -45,16 +46,16 @@ def _parse_coefficients(text: str, src: str) -> np.ndarray:
         off = layout.start
         t = data.get(table)
         if not isinstance(t, dict):
-            raise ValueError(f"{src}: missing table [{table}]")
+            raise InputError(f"{src}: missing table [{table}]")
         unknown = set(t) - set(keys)
         if unknown:
-            raise ValueError(f"{src}: unknown keys {sorted(unknown)} in [{table}]; valid: {keys}")
+            raise InputError(f"{src}: unknown keys {sorted(unknown)} in [{table}]; valid: {keys}")
         for i, k in enumerate(keys):
             if k not in t:
-                raise ValueError(f"{src}: missing key '{k}' in [{table}]")
+                raise InputError(f"{src}: missing key '{k}' in [{table}]")
             v = t[k]
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"{src}: [{table}] {k} = {v!r} must be a finite number")
+                raise InputError(f"{src}: [{table}] {k} = {v!r} must be a finite number")
             out[off + i] = float(v)
     return out
 
@@ -64,7 +65,7 @@ def _as_arrays(names: tuple[str, ...], values: tuple) -> list[np.ndarray]:
     for n, a in zip(names, arrs, strict=True):
         if not np.all(np.isfinite(a)):
             bad = a[~np.isfinite(a)].flat[0]
-            raise ValueError(f"tire input '{n}' must be finite, got {bad!r}")
+            raise InputError(f"tire input '{n}' must be finite, got {bad!r}")
     return [np.ascontiguousarray(a).ravel() for a in arrs]
 
 
@@ -119,15 +120,15 @@ class Pacejka89:
     def __post_init__(self) -> None:
         c = np.asarray(self.coefficients, dtype=float)
         if c.shape != (N_COEFFS,):
-            raise ValueError(f"coefficients must have shape ({N_COEFFS},), got {c.shape}")
+            raise InputError(f"coefficients must have shape ({N_COEFFS},), got {c.shape}")
         if not (math.isfinite(self.mu) and 0 < self.mu <= 3):
-            raise ValueError(f"mu = {self.mu!r} is out of range; allowed (0, 3]")
+            raise InputError(f"mu = {self.mu!r} is out of range; allowed (0, 3]")
         for name, idx in (("longitudinal C", PX_C), ("lateral C", PY_C)):
             if not (np.isfinite(c[idx]) and 0 < c[idx] < 2):
-                raise ValueError(f"Pacejka coefficient {name} = {float(c[idx])!r} is out of range; "
+                raise InputError(f"Pacejka coefficient {name} = {float(c[idx])!r} is out of range; "
                                  "allowed (0, 2) (shape factor)")
         if not np.all(np.isfinite(c)):
-            raise ValueError("Pacejka coefficients must be finite")
+            raise InputError("Pacejka coefficients must be finite")
         object.__setattr__(self, "coefficients", np.ascontiguousarray(c))
 
     @classmethod
@@ -167,7 +168,7 @@ class Pacejka89:
             ("fz", "kappa", "alpha", "camber"), (fz, kappa, alpha, camber)
         )
         if np.any(np.abs(a_) >= math.pi / 2):
-            raise ValueError("tire input 'alpha' must satisfy |alpha| < pi/2 rad")
+            raise InputError("tire input 'alpha' must satisfy |alpha| < pi/2 rad")
         shape = np.broadcast(*(np.asarray(v) for v in (fz, kappa, alpha, camber))).shape
         ox, oy = np.empty_like(fz_), np.empty_like(fz_)
         _comb_loop(fz_, k_, a_, g_, self.mu, self.coefficients, ox, oy)
@@ -208,7 +209,7 @@ class LinearTire:
         for n in ("cornering_stiffness", "longitudinal_stiffness", "fz_static"):
             v = getattr(self, n)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"LinearTire.{n} = {v!r} must be a finite number > 0")
+                raise InputError(f"LinearTire.{n} = {v!r} must be a finite number > 0")
 
     def forces(self, fz, kappa, alpha):
         """(Fx, Fy), N, for loads fz (N), slip ratios kappa and slip angles alpha (rad)."""

@@ -1,0 +1,123 @@
+"""The on-disk cache of fullcar's compiled kernels: where it lives, and recovery from a broken one.
+
+Numba keys a cached kernel on its own file only, not on the functions it calls from other files;
+a folder per hash of fullcar's sources makes any change recompile everything exactly once, and a
+new folder prunes the folders of older sources not used for :data:`STALE_DAYS` days.
+
+A cache file that cannot be loaded (truncated by a full disk or a killed copy, corrupted, written
+by an incompatible build) would otherwise fail every later run with a raw ``UnpicklingError``.
+:func:`install_recovery` wraps numba's cache loader for fullcar's folder only: a file that fails
+to load is removed, the kernel recompiles and saves a fresh entry, and one warning says so.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import shutil
+import time
+import warnings
+from pathlib import Path
+
+STALE_DAYS = 30
+"""Cache folders of other fullcar sources unused for this many days are removed."""
+
+_STATE = {"root": None, "warned": False}
+
+
+def configure(version: str) -> Path:
+    """Point numba's cache at ``FULLCAR_CACHE_DIR`` (default ``~/.cache/fullcar``) /
+    ``numba-<hash of the sources>`` unless NUMBA_CACHE_DIR is set; returns the folder."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        path = Path(os.environ["NUMBA_CACHE_DIR"])
+    else:
+        root = Path(__file__).parent
+        h = hashlib.sha1(version.encode())
+        for f in sorted(root.rglob("*.py")):
+            h.update(f.relative_to(root).as_posix().encode())
+            h.update(f.read_bytes())
+        base = Path(os.environ.get("FULLCAR_CACHE_DIR", Path.home() / ".cache" / "fullcar"))
+        path = base / f"numba-{h.hexdigest()[:16]}"
+        if not path.exists():
+            _prune(base, keep=path)
+        os.environ["NUMBA_CACHE_DIR"] = str(path)
+    try:
+        import numba.core.config as ncfg
+
+        ncfg.CACHE_DIR = str(path)
+    except Exception:  # pragma: no cover - numba missing is reported by the package imports
+        pass
+    _STATE["root"] = str(path.resolve())
+    return path
+
+
+def _prune(base: Path, keep: Path) -> None:
+    """Remove ``base/numba-*`` folders other than ``keep`` not modified for STALE_DAYS."""
+    if not base.is_dir():
+        return
+    old = time.time() - STALE_DAYS * 86400.0
+    for d in base.glob("numba-*"):
+        with contextlib.suppress(OSError):
+            if d != keep and d.is_dir() and d.stat().st_mtime < old:
+                shutil.rmtree(d, ignore_errors=True)
+
+
+def _ours(cache) -> bool:
+    root = _STATE["root"]
+    try:
+        return root is not None and os.path.realpath(cache.cache_path).startswith(root)
+    except Exception:  # pragma: no cover - an unexpected cache object: leave it to numba
+        return False
+
+
+def _discard(cache) -> list[str]:
+    """Remove the index and data files of one kernel's cache entry; returns their names."""
+    cf = getattr(cache, "_cache_file", None)
+    index = getattr(cf, "_index_path", None)
+    removed = []
+    if index is None:  # pragma: no cover - unknown numba internals: clear the whole folder
+        shutil.rmtree(cache.cache_path, ignore_errors=True)
+        return [str(cache.cache_path)]
+    stem = os.path.basename(index)[: -len(".nbi")]
+    folder = os.path.dirname(index)
+    for name in os.listdir(folder):
+        if name == os.path.basename(index) or (name.startswith(stem + ".") and
+                                               name.endswith(".nbc")):
+            with contextlib.suppress(OSError):
+                os.unlink(os.path.join(folder, name))
+                removed.append(name)
+    return removed
+
+
+def install_recovery() -> bool:
+    """Wrap ``numba.core.caching.Cache.load_overload`` so that a fullcar cache entry that fails
+    to load is removed and recompiled with one warning (other packages' caches untouched).
+    Returns False when this numba has no such hook (then nothing is changed)."""
+    try:
+        from numba.core import caching
+    except Exception:  # pragma: no cover
+        return False
+    cls = getattr(caching, "Cache", None)
+    orig = getattr(cls, "load_overload", None)
+    if orig is None or getattr(orig, "_fullcar_recovery", False):
+        return orig is not None
+
+    def load_overload(self, sig, target_context):
+        try:
+            return orig(self, sig, target_context)
+        except Exception as e:
+            if not _ours(self):
+                raise
+            removed = _discard(self)
+            if not _STATE["warned"]:
+                _STATE["warned"] = True
+                warnings.warn(
+                    f"fullcar: compiled cache entry {', '.join(removed) or '?'} in "
+                    f"{self.cache_path} could not be loaded ({type(e).__name__}: {e}); removed "
+                    "it, recompiling (this happens once)", RuntimeWarning, stacklevel=2)
+            return None
+
+    load_overload._fullcar_recovery = True
+    cls.load_overload = load_overload
+    return True
