@@ -110,6 +110,31 @@ def _build_maneuver(args):
     return builders[name](**kw)
 
 
+def _with_road(m, road: str, seed: int, vehicle_name):
+    """``m`` driven over the road ``road`` ("iso8608-A" ... "iso8608-H"): its road heights are
+    an ISO 8608 profile at the maneuver's initial speed, the rear wheels wheelbase / speed
+    behind (the vehicle's geometry)."""
+    import numpy as np
+
+    from . import maneuvers as M
+    from .layouts.plant import IN_ROAD
+    from .layouts.plant import N_CORNERS
+
+    classes = [f"iso8608-{c}" for c in "ABCDEFGH"]
+    if road not in classes:
+        raise CLIError(f"unknown --road '{road}'; valid: {', '.join(classes)}")
+    car = _vehicle(vehicle_name, m.vehicle or "neutral")
+    rr = M.rough_road(m.speed_kph, road[-1], m.duration, seed=seed, wheelbase=car.wheelbase,
+                      track=car.track)
+    tab = np.column_stack([np.interp(rr.time, m.time, m.table[:, j])
+                           for j in range(m.table.shape[1])])
+    tab[:, IN_ROAD : IN_ROAD + N_CORNERS] += rr.table[:, IN_ROAD : IN_ROAD + N_CORNERS]
+    from dataclasses import replace
+
+    return replace(m, time=rr.time, table=tab, duration=float(rr.time[-1]),
+                   name=f"{m.name}+{road}", description=f"{m.description} on {rr.description}")
+
+
 def _cmd_run(args) -> int:
     from .plotting import save_signals
     from .sim.runner import simulate
@@ -117,6 +142,8 @@ def _cmd_run(args) -> int:
     m = _build_maneuver(args)
     if args.duration is not None:
         m = m.with_duration(args.duration)
+    if args.road is not None:
+        m = _with_road(m, args.road, args.road_seed, args.vehicle)
     car = _vehicle(args.vehicle, m.vehicle or "neutral")
     out = _prepare_out(args.out, args.force)
     res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt)
@@ -225,6 +252,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--control", default=None, help="controller name (fullcar list)")
     s.add_argument("--dt", type=float, default=0.005, help="sample period, s")
     s.add_argument("--duration", type=float, help="override duration, s")
+    s.add_argument("--road", help="random road under the wheels: iso8608-A ... iso8608-H")
+    s.add_argument("--road-seed", type=int, default=0, help="seed of the --road profile")
     s.add_argument("--out", required=True, help="output folder")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_run)

@@ -204,3 +204,26 @@ def test_report_in_headless_chromium(report):
     result = json.loads(dom[start : dom.index("</pre>", start)])
     assert result["n"] >= 40 and result["bad"] == []
     assert result["metrics_rows"] > 10
+
+
+def test_comfort_and_ride_experiments_in_the_report(report):
+    """The lateral-comfort claim is judged at the seat with numbers beside the thesis's
+    statement; the ride experiment's table (ISO 2631-1 figures, actuator effort) and figures are
+    in the page."""
+    data = json.loads((report / "metrics.json").read_text())
+    html = (report / "index.html").read_text()
+    seat = data["comfort"]["seat_ay_steady_mps2"]
+    assert set(seat) == {"steady-curve passive", "steady-curve amc", "integrated passive",
+                         "integrated amc", "integrated esc+amc"}
+    section = html.split("<section id='comfort'")[1].split("</section>")[0]
+    assert "lower with the AMC" in section and "seat at x" in section
+    for k, v in seat.items():
+        assert f"{v:.2f}" in section, k
+    ride = html.split("<section id='ride'")[1].split("</section>")[0]
+    for q in ("weighted RMS seat z, W_k", "vibration total value", "actuator force RMS",
+              "mean actuator power"):
+        assert q in ride
+    assert "ride_seat_az.png" in ride and (report / "ride_seat_az.png").is_file()
+    r = data["ride"]
+    assert r["passive"]["f_act_rms_N"] == 0.0 and r["amc"]["f_act_rms_N"] > 0.0
+    assert 0.1 < r["passive"]["aw_z"] < 3.0

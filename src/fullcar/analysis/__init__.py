@@ -1,5 +1,7 @@
 """Analysis: metrics, stability maps and test procedures."""
 
+from . import comfort
+from .comfort import seat_comfort
 from .metrics import integrate
 from .metrics import lr_difference
 from .metrics import rms
@@ -10,5 +12,5 @@ from .stability import classify
 from .stability import classify_metrics
 from .stability import stability_map
 
-__all__ = ["StabilityCriterion", "StabilityMap", "classify", "classify_metrics", "integrate",
-           "lr_difference", "rms", "stability_map", "value_at"]
+__all__ = ["StabilityCriterion", "StabilityMap", "classify", "classify_metrics", "comfort",
+           "integrate", "lr_difference", "rms", "seat_comfort", "stability_map", "value_at"]

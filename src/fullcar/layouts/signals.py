@@ -42,6 +42,11 @@ SIGNAL_LAYOUT = Layout("logged signals", "G_", "SIG", [
     scalar("pitch_rate_body", "rad/s", "body-axis pitch rate q cos(phi) + r cos(theta) sin(phi)"),
     scalar("yaw_rate_body", "rad/s", "body-axis yaw rate r cos(theta) cos(phi) - q sin(phi) "
            "(what a gyro fixed to the body measures)"),
+    scalar("seat_ax", "m/s^2", "specific force at the seat (Vehicle.seat_x/y/z from the sprung "
+           "c.g.), body x axis: the c.g.'s plus alpha x r + omega x (omega x r)"),
+    scalar("seat_ay", "m/s^2", "specific force at the seat, body y axis (what the passenger feels "
+           "sideways; a body rolled right side down at rest reads +g sin(phi))"),
+    scalar("seat_az", "m/s^2", "specific force at the seat, body z axis (g at rest)"),
     scalar("mx", "N m", "M_x of eq. (71): h_r m u r, the sprung mass's centripetal force at the "
            "roll centre", label="roll_moment"),
     scalar("my", "N m", "M_y of eq. (71): -h_p m a_x, the longitudinal force on the sprung "
@@ -72,7 +77,8 @@ INDEX = {n: i for i, n in enumerate(NAMES)}
 SIGNALS: list[tuple[str, str, str]] = [(n, UNITS[n], DOCS[n]) for n in NAMES]
 
 _PLANAR = ["x", "y", "u", "v", "yaw", "yaw_rate", "speed", "beta", "ax", "ay", "steer"]
-_IMU = ["ax_imu", "ay_imu", "az_imu", "roll_rate_body", "pitch_rate_body", "yaw_rate_body"]
+_IMU = ["ax_imu", "ay_imu", "az_imu", "roll_rate_body", "pitch_rate_body", "yaw_rate_body",
+        "seat_ax", "seat_ay", "seat_az"]
 _VERT = ["w", "roll", "pitch", "roll_rate", "pitch_rate"]
 _CTRL = ["yaw_rate_ref", "sliding_surface", "roll_ref", "pitch_ref"]
 

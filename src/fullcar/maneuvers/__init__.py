@@ -14,6 +14,9 @@ from .core import step_steer
 from .core import straight
 from .library import NAMES
 from .library import get
+from .roads import iso8608_profile
+from .roads import pothole
+from .roads import rough_road
 from .tables import CSV_COLUMNS
 from .tables import from_csv
 from .tables import from_table
@@ -26,9 +29,12 @@ __all__ = [
     "from_csv",
     "from_table",
     "get",
+    "iso8608_profile",
     "lane_change",
+    "pothole",
     "ramp_steer",
     "road_bump",
+    "rough_road",
     "s_turn",
     "sine_steer",
     "split_friction",

@@ -61,6 +61,9 @@ _FIELDS = [
             "per unit suspension compression"),
      lambda v: v.pitch_centre_height / v.corner_x),
     (scalar("ta", "m", "track a + b"), "track"),
+    (scalar("seat_x", "m", "seat position ahead of the sprung c.g., body x"), "seat_x"),
+    (scalar("seat_y", "m", "seat position left of the sprung c.g., body y"), "seat_y"),
+    (scalar("seat_z", "m", "seat position above the sprung c.g., body z"), "seat_z"),
 ]
 
 PARAMS = Layout("packed vehicle parameters", "P_", "PARAM", [f for f, _ in _FIELDS])

@@ -169,6 +169,19 @@ class Vehicle:
         GRAVITY, unit="m/s^2", doc="gravitational acceleration", lo=0, lo_open=True, hi=30,
         symbol="g",
     )
+    # --- where the passenger sits (ride comfort, docs/comfort.md) ---
+    seat_x: float = param(
+        0.0, unit="m", doc="seat surface ahead of the sprung c.g. (body x; default: beside it)",
+        lo=-5, hi=5,
+    )
+    seat_y: float = param(
+        0.37, unit="m", doc="seat surface left of the sprung c.g. (body y; default: a left-hand-"
+        "drive driver's seat)", lo=-2, hi=2,
+    )
+    seat_z: float = param(
+        -0.2, unit="m", doc="seat surface above the sprung c.g. (body z; default: 0.2 m below)",
+        lo=-3, hi=3,
+    )
 
     def __post_init__(self) -> None:
         validate_dataclass(self, f"vehicle '{self.name}'")

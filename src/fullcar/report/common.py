@@ -65,12 +65,14 @@ def save_runs(out: Path, prefix: str, runs: dict, csvs: list) -> None:
 
 def figures(out: Path, o: Outcome, prefix: str, runs: dict, plots, title: str,
             refs: dict | None = None) -> None:
-    """One comparison figure per (thesis figure number, signals) entry, named after both."""
+    """One comparison figure per (thesis figure number, signals) entry, named after both (a
+    figure beyond the thesis has the number "")."""
     from ..plotting import compare
 
     for fig, sig in plots:
-        name = f"fig{fig}_{prefix}_{'_'.join(sig)}.png"
-        compare(runs, sig, title=f"Fig. {fig}: {title}", refs=refs, path=out / name)
+        name = f"fig{fig}_{prefix}_{'_'.join(sig)}.png" if fig else f"{prefix}_{'_'.join(sig)}.png"
+        label = f"Fig. {fig}: " if fig else ""
+        compare(runs, sig, title=f"{label}{title}", refs=refs, path=out / name)
         o.figures.append(name)
 
 

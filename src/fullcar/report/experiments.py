@@ -8,6 +8,8 @@ from .common import Outcome
 from .exp_amc import exp_amc
 from .exp_basic import exp_presets
 from .exp_basic import exp_tires
+from .exp_comfort import exp_comfort
+from .exp_comfort import exp_ride
 from .exp_esc import exp_esc
 from .exp_esc import exp_integrated
 from .exp_stability import exp_stability
@@ -19,6 +21,8 @@ EXPERIMENTS = {
     "amc": exp_amc,
     "integrated": exp_integrated,
     "stability": exp_stability,
+    "comfort": exp_comfort,
+    "ride": exp_ride,
 }
 """Experiment names in run order."""
 

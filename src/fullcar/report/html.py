@@ -16,7 +16,8 @@ body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0
 h1{margin-bottom:.2em} section{border-top:1px solid #ccc;margin-top:2em;padding-top:1em}
 .verdict{display:inline-block;padding:.15em .6em;border-radius:.3em;font-weight:bold}
 .reproduced{background:#d4f4d4}.partly{background:#fff1c2}.not{background:#f8d0d0}
-.failed{background:#f8d0d0} table{border-collapse:collapse;margin:.8em 0}
+.failed{background:#f8d0d0}.measured{background:#dde8f8}
+table{border-collapse:collapse;margin:.8em 0}
 td,th{border:1px solid #bbb;padding:.3em .6em;text-align:left;font-size:.92em}
 .figs img{max-width:49%;margin:.2em 0;border:1px solid #eee} pre{background:#f6f6f6;padding:.6em}
 .claim{font-style:italic} .yes{background:#d4f4d4} .no{background:#f8d0d0}
@@ -24,7 +25,8 @@ td,th{border:1px solid #bbb;padding:.3em .6em;text-align:left;font-size:.92em}
 
 
 def _cls(verdict: str) -> str:
-    return {"reproduced": "reproduced", "partly": "partly", "failed": "failed"}.get(verdict,
+    return {"reproduced": "reproduced", "partly": "partly", "failed": "failed",
+            "measured": "measured"}.get(verdict,
                                                                                 "not")
 
 

@@ -51,7 +51,7 @@ def solve_ivp_run(model, tire, x0, p, tc, lin, maneuver, dt, nout, method, rtol=
     row = np.empty(N_SIG)
     for k in range(nout):
         stage_inputs(t_eval[k], tt, tab, 0, cout, s)
-        _, aux = rhs_eval(model, tire, np.ascontiguousarray(xs[k]), s, p, tc, lin)
-        fill_row(model, t_eval[k], np.ascontiguousarray(xs[k]), aux, cout, row)
+        dxk, aux = rhs_eval(model, tire, np.ascontiguousarray(xs[k]), s, p, tc, lin)
+        fill_row(model, t_eval[k], np.ascontiguousarray(xs[k]), dxk, aux, cout, p, row)
         out[k] = row
     return out, xs

@@ -76,11 +76,11 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
         hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
         rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
         if ctrl != 0:
-            fill_row(model, t, x, aux, cout, row)
+            fill_row(model, t, x, k1, aux, cout, p, row)
             control_step(ctrl, k, dt, row, s, cp, cs, cout)
             hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
             rhs(model, x, s, p, tire, tc, lin, k1, aux, True, True)
-        fill_row(model, t, x, aux, cout, row)
+        fill_row(model, t, x, k1, aux, cout, p, row)
         if dec > 0 and k % dec == 0:
             out[k // dec] = row
             xout[k // dec] = x

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..layouts.control import O_PITCH_REF
@@ -84,6 +85,9 @@ from ..layouts.signals import G_ROLL
 from ..layouts.signals import G_ROLL_RATE
 from ..layouts.signals import G_ROLL_RATE_BODY
 from ..layouts.signals import G_ROLL_REF
+from ..layouts.signals import G_SEAT_AX
+from ..layouts.signals import G_SEAT_AY
+from ..layouts.signals import G_SEAT_AZ
 from ..layouts.signals import G_SPEED
 from ..layouts.signals import G_STEER
 from ..layouts.signals import G_SURFACE
@@ -103,22 +107,34 @@ from ..layouts.signals import STATE_SIGNALS
 from ..models.dispatch import MODEL_7V
 from ..models.dispatch import MODEL_14
 from ..params.packed import P_RO
+from ..params.packed import P_SEAT_X
+from ..params.packed import P_SEAT_Y
+from ..params.packed import P_SEAT_Z
 
 
 @njit(cache=True)
-def fill_row(model, t, x, aux, cout, row):
+def fill_row(model, t, x, dx, aux, cout, p, row):
     """Write the logged signals (row, N_SIG) of one sample at time t (s) from the state x of
-    ``model`` (each state is the signal of the same name, :data:`STATE_SIGNALS`), the auxiliary
-    outputs of its evaluation and the controller outputs; signals the model does not have are
-    NaN."""
+    ``model`` (each state is the signal of the same name, :data:`STATE_SIGNALS`), its derivative
+    dx (for the angular accelerations of the seat signals), the auxiliary outputs of its
+    evaluation, the controller outputs and the packed vehicle p (the seat position); signals the
+    model does not have are NaN."""
     for j in range(N_SIG):
         row[j] = math.nan
     row[G_TIME] = t
+    dd = np.zeros(3)  # Euler accelerations: roll, pitch, yaw (0 where the model has none)
     for q in range(STATE_SIGNALS.shape[1]):
         j = STATE_SIGNALS[model, q, MAP_STATE]
         if j < 0:
             break
-        row[STATE_SIGNALS[model, q, MAP_SIGNAL]] = x[j]
+        g = STATE_SIGNALS[model, q, MAP_SIGNAL]
+        row[g] = x[j]
+        if g == G_ROLL_RATE:
+            dd[0] = dx[j]
+        elif g == G_PITCH_RATE:
+            dd[1] = dx[j]
+        elif g == G_YAW_RATE:
+            dd[2] = dx[j]
     u = row[G_U]
     v = row[G_V]
     row[G_SPEED] = math.sqrt(u * u + v * v)
@@ -149,6 +165,7 @@ def fill_row(model, t, x, aux, cout, row):
     row[G_ROLL_RATE_BODY] = pr - r * sth
     row[G_PITCH_RATE_BODY] = q * cph + r * cth * sph
     row[G_YAW_RATE_BODY] = r * cth * cph - q * sph
+    _seat(row, (pr, q, r), dd, (cph, sph, cth, sth), p)
     for i in range(N_CORNERS):
         row[G_FZ + i] = aux[A_FZ + i]
         row[G_FX + i] = aux[A_FX + i]
@@ -162,6 +179,33 @@ def fill_row(model, t, x, aux, cout, row):
     row[G_SURFACE] = cout[O_SURFACE]
     row[G_ROLL_REF] = cout[O_ROLL_REF]
     row[G_PITCH_REF] = cout[O_PITCH_REF]
+
+
+@njit(cache=True)
+def _seat(row, rates, dd, trig, p):
+    """Specific force at the seat r = (seat_x, seat_y, seat_z) of the body (body axes, m/s^2):
+    f_seat = f_cg + alpha x r + omega x (omega x r), with omega the body angular velocity
+    (``G_*_RATE_BODY``) and alpha its derivative from the Euler rates (roll, pitch, yaw) and
+    their accelerations dd, for the ZYX (yaw, pitch, roll) rotation of ISO 8855."""
+    dph, dth, dps = rates
+    cph, sph, cth, sth = trig
+    pb = row[G_ROLL_RATE_BODY]
+    qb = row[G_PITCH_RATE_BODY]
+    rb = row[G_YAW_RATE_BODY]
+    ap = dd[0] - dd[2] * sth - dps * cth * dth
+    aq = (dd[1] * cph - dth * dph * sph + dd[2] * cth * sph - dps * dth * sth * sph
+          + dps * dph * cth * cph)
+    ar = (dd[2] * cth * cph - dps * dth * sth * cph - dps * dph * cth * sph - dd[1] * sph
+          - dth * dph * cph)
+    rx = p[P_SEAT_X]
+    ry = p[P_SEAT_Y]
+    rz = p[P_SEAT_Z]
+    c1 = qb * rz - rb * ry
+    c2 = rb * rx - pb * rz
+    c3 = pb * ry - qb * rx
+    row[G_SEAT_AX] = row[G_AX_IMU] + aq * rz - ar * ry + qb * c3 - rb * c2
+    row[G_SEAT_AY] = row[G_AY_IMU] + ar * rx - ap * rz + rb * c1 - pb * c3
+    row[G_SEAT_AZ] = row[G_AZ_IMU] + ap * ry - aq * rx + pb * c2 - qb * c1
 
 
 @njit(cache=True)
