@@ -134,6 +134,16 @@ def main() -> None:
     line("solve_ivp RK45 (rtol 1e-9)", f"{t_ivp:8.3f} s")
     line("compiled RK4", f"{t_rk4 * 1e3:8.2f} ms  (ratio {t_ivp / t_rk4:,.0f}x)")
 
+    print("\n4b. FMVSS 126 (6 SIS runs with the speed learnt, both SWD series; target <= 10 s)")
+    from fullcar.procedures import fmvss126
+
+    for preset, ctrl in (("oversteer", None), ("oversteer", "esc")):
+        v = fmvss126(fullcar.vehicle(preset), control=ctrl)  # warm the code paths
+        t0 = time.perf_counter()
+        v = fmvss126(fullcar.vehicle(preset), control=ctrl)
+        line(f"{preset}, control {ctrl or 'none'}: {len(v['swd'])} SWD runs",
+             f"{time.perf_counter() - t0:8.2f} s")
+
     print("\n5. start-up")
     with tempfile.TemporaryDirectory() as d:
         env = dict(os.environ, NUMBA_CACHE_DIR=d)

@@ -21,7 +21,7 @@ LAYERS = [
     ("control",),
     ("maneuvers",),
     ("sim",),
-    ("analysis",),
+    ("analysis", "procedures"),
     ("plotting",),
     ("report",),
     ("cli",),

@@ -227,6 +227,29 @@ def _cmd_stability(args) -> int:
     return 0
 
 
+def _cmd_test(args) -> int:
+    """Exit code 0 pass, 1 fail (2: a refused input, from main)."""
+    from .procedures import PROCEDURES
+
+    if args.list or args.name is None:
+        print("procedures: " + ", ".join(PROCEDURES) + "  (fullcar test NAME --out DIR)")
+        return 0 if args.list else 2
+    if args.name not in PROCEDURES:
+        raise CLIError(f"unknown procedure '{args.name}'; valid: {', '.join(PROCEDURES)}")
+    if args.out is None:
+        raise CLIError("--out is required")
+    from .report.procedure import write_procedure
+
+    out = _prepare_out(args.out, args.force)
+    car = _vehicle(args.vehicle, "neutral")
+    control = None if args.control in (None, "none") else args.control
+    verdict = PROCEDURES[args.name](car, control=control, tire=args.tire)
+    write_procedure(out, verdict, car.name)
+    print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} (A = {verdict['A_deg']:.1f} "
+          f"deg); wrote {out / 'verdict.json'} and {out / 'index.html'}")
+    return 0 if verdict["pass"] else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fullcar", description="14-DOF vehicle dynamics with "
                                 "integrated ESC and attitude motion control")
@@ -266,6 +289,18 @@ def build_parser() -> argparse.ArgumentParser:
                    "velocities (default 41x41)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_reproduce)
+
+    s = sub.add_parser("test", help="a standard test procedure with a verdict (exit 0 pass, "
+                       "1 fail)")
+    s.add_argument("name", nargs="?", help="procedure name (fullcar test --list)")
+    s.add_argument("--list", action="store_true", help="list the procedures")
+    s.add_argument("--vehicle", help="preset name or .toml file (default: neutral)")
+    s.add_argument("--control", default=None, help="none, esc, esc-cv, esc-tv, ...")
+    s.add_argument("--tire", default="combined", choices=["linear", "linear-fixed", "pacejka",
+                                                          "combined"])
+    s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
+    s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.set_defaults(func=_cmd_test)
 
     s = sub.add_parser("stability-map", help="phase-portrait stability test (section 4.5)")
     s.add_argument("--vehicle", help="preset name or .toml file (default: oversteer)")

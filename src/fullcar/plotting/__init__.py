@@ -223,3 +223,21 @@ def bar_metrics(values: dict, path, *, title: str, ylabel: str):
     fig.tight_layout()
     _save(fig, path, 110)
     return path
+
+
+def procedure_figure(series: dict, path, xlabel: str, ylabel: str, title: str):
+    """One line per ``label: (x, y)`` of ``series`` (a test procedure's runs), written to
+    ``path``."""
+    fig = Figure(figsize=(7, 4))
+    ax = fig.subplots()
+    for label, (x, y) in series.items():
+        ax.plot(x, y, lw=0.8, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    if len(series) <= 8:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path, 100)
+    return path

@@ -1,0 +1,174 @@
+"""FMVSS 126 / UN GTR 8 / UN R140 in simulation (../shared/procedures.md section 1): the slowly
+increasing steer (SIS) at 80 km/h with the speed held, A from a regression of the steering-wheel
+angle on the lateral acceleration, then the sine-with-dwell series from 1.5 A in both directions,
+coasting from 80 km/h, judged by the three criteria.
+
+Steering is at the steering wheel: the road-wheel angle is the steering-wheel angle over the
+vehicle's ``steering_ratio`` (docs/procedures.md). Choices the regulation leaves to the
+laboratory are arguments, stated in the verdict: the SIS regression window, the speed control.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from dataclasses import field
+
+import numpy as np
+
+from .. import maneuvers as M
+from ..errors import Bound
+from ..errors import InputError
+from ..params import Vehicle
+from ..sim.runner import simulate
+from .swd import SIGN
+from .swd import T3
+from .swd import amplitude_series
+from .swd import judge_swd
+from .swd import phaseless
+from .swd import process_swd
+from .swd import swd_profile
+
+SPEED_KPH = 80.0
+SIS_RATE_DEG_S = 13.5
+LEAD_S = 1.0
+"""s of straight driving before a steer (the SWD's zeroing range needs 1 s of static data)."""
+DT = 0.005
+
+
+@dataclass
+class RunRecord:
+    """One simulated run of the procedure: its label, result and, for SWD, its judged row."""
+
+    label: str
+    result: object
+    swa_deg: np.ndarray
+    row: dict = field(default_factory=dict)
+
+
+def _road_wheel_table(t, swa_deg, ratio, torque=None, speed_kph=SPEED_KPH):
+    return M.from_table(t, swa_deg / ratio, torque_nm=torque, speed_kph=speed_kph)
+
+
+def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iterations: int,
+            rate_deg_s: float = SIS_RATE_DEG_S):
+    """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s), the drive torque (equal on
+    the four wheels) learnt over ``iterations`` passes so that the speed stays at 80 km/h:
+    tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a rigid
+    car, where the speed's slope is 4 tau / (m_T r_o))."""
+    s = SIGN[direction]
+    g = car.gravity
+    swa_end = 13.5 * 12.0  # 162 deg: past 0.5 g for any car that reaches it
+    t = np.arange(0.0, LEAD_S + swa_end / rate_deg_s + DT / 2, DT)
+    swa = s * rate_deg_s * np.clip(t - LEAD_S, 0.0, None)
+    tq = np.zeros((t.size, 4))
+    u_ref = SPEED_KPH / 3.6
+    k = car.total_mass * car.tire_radius / 4.0
+    for _ in range(iterations):
+        r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq), control=control,
+                     tire=tire, dt=DT)
+        n = r.time.size
+        e = np.zeros(t.size)
+        e[:n] = u_ref - r["u"]
+        e[n:] = e[n - 1] if n else 0.0
+        corr = 0.8 * k * np.gradient(e, t)  # the speed's slope learnt (|1 - P L| = 0.2)
+        corr = np.convolve(corr, np.ones(20) / 20, mode="same")
+        lim = min(car.max_drive_torque, car.max_brake_torque)
+        tq = np.clip(tq + corr[:, None], -lim, lim)
+        if np.abs(e[:n][np.abs(r["ay"]) <= end_g * g]).max() < 0.1 / 3.6:
+            break
+    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq), control=control,
+                 tire=tire, dt=DT)
+    return r, swa[: r.time.size]
+
+
+def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
+    # the ramp's steering leads a_y by the car's response lag, so A is the steady-state angle
+    # plus 13.5 deg/s times that lag (docs/procedures.md)
+    """A (deg) of one SIS run: the steering-wheel angle at |a_y| = 0.3 g from the linear
+    regression of |swa| on |a_y| (a_y filtered by the 6 Hz phaseless filter) over ``window_g``
+    (g), up to the first time |a_y| reaches the window's top; rounded to 0.1 deg."""
+    lo, hi = window_g
+    ay = np.abs(phaseless(r["ay"], 1.0 / DT, 6.0))
+    top = int(np.argmax(ay >= hi * g)) if (ay >= hi * g).any() else None
+    if top is None:
+        raise InputError(f"SIS: |a_y| never reaches {hi:g} g (peak {ay.max() / g:.3f} g); the "
+                         "vehicle cannot be tested at this window")
+    sel = np.zeros(ay.size, bool)
+    sel[:top + 1] = (ay[:top + 1] >= lo * g)
+    x, y = ay[sel], np.abs(swa_deg[sel])
+    slope, intercept = np.polyfit(x, y, 1)
+    pred = slope * x + intercept
+    r2 = 1.0 - np.sum((y - pred) ** 2) / np.sum((y - y.mean()) ** 2)
+    a = slope * 0.3 * g + intercept
+    return {"A_deg": round(float(a), 1), "slope_deg_per_mps2": float(slope),
+            "intercept_deg": float(intercept), "r2": float(r2), "window_g": [lo, hi],
+            "samples": int(sel.sum())}
+
+
+def _swd_run(car, amplitude, direction, control, tire):
+    t = np.arange(0.0, LEAD_S + T3 + 2.5, DT)
+    swa = swd_profile(t - LEAD_S, amplitude, direction)
+    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio), control=control, tire=tire,
+                 dt=DT)
+    return r, swa[: r.time.size]
+
+
+def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.2, 0.4),
+             iterations: int = 6, mass_class: str | None = None) -> dict:
+    """Run FMVSS 126 on ``car`` with ``control`` (None: passive): 3 SIS runs each way (identical
+    in a deterministic simulation; run as the regulation says), A, both SWD series, each run
+    judged. Returns the verdict dict (``pass``, ``A_deg``, ``sis``, ``swd`` rows, the
+    choices) and the runs under ``"_runs"`` (for the files)."""
+    if not isinstance(car, Vehicle):
+        raise InputError(f"fmvss126(): car must be a fullcar Vehicle, got {type(car).__name__}")
+    lo, hi = (Bound(0.01, 1.0, "g").check(f"window_g[{i}]", w, "fmvss126()")
+              for i, w in enumerate(window_g))
+    if not lo < 0.3 < hi:
+        raise InputError(f"fmvss126(): window_g = {window_g!r} must contain 0.3 g")
+    iterations = Bound(1, 50, integer=True).check("iterations", iterations, "fmvss126()")
+    mass_class = mass_class or ("light" if car.total_mass <= 3500 else "heavy")
+    runs, sis = [], []
+    for direction in ("ccw", "cw"):
+        for rep in range(3):
+            r, swa = sis_run(car, direction, control, tire, hi, iterations)
+            reg = sis_a(r, swa, car.gravity, (lo, hi))
+            n = int(np.searchsorted(r.time, LEAD_S + reg["A_deg"] / SIS_RATE_DEG_S))
+            reg.update(direction=direction, run=rep + 1,
+                       speed_error_kph=float(np.abs(r["u"][:max(n, 1)] * 3.6 - SPEED_KPH).max()))
+            sis.append(reg)
+            runs.append(RunRecord(f"sis_{direction}_{rep + 1}", r, swa))
+    a_deg = round(float(np.mean([abs(x["A_deg"]) for x in sis])), 1)
+    rows = []
+    for direction in ("ccw", "cw"):
+        for amp in amplitude_series(a_deg):
+            r, swa = _swd_run(car, amp, direction, control, tire)
+            label = f"swd_{direction}_{amp:.1f}"
+            if r.events:
+                row = {"direction": direction, "amplitude_deg": amp, "pass": False,
+                       "event": str(r.events[0])}
+            else:
+                try:
+                    m = process_swd(r.time, swa, np.degrees(r["yaw_rate"]), r["ay"], direction)
+                    row = judge_swd(m, amp, a_deg, direction, mass_class)
+                except InputError as e:  # e.g. the yaw rate never reverses: not a pass
+                    row = {"direction": direction, "amplitude_deg": amp, "pass": False,
+                           "event": f"not measurable: {e}"}
+            rows.append(row)
+            runs.append(RunRecord(label, r, swa, row))
+    return {"procedure": "fmvss126", "pass": all(x["pass"] for x in rows), "A_deg": a_deg,
+            "sis": sis, "swd": rows, "mass_class": mass_class,
+            "worst_ratio_cos_1_00": max((x["ratio_cos_1_00"] for x in rows if "event" not in x),
+                                        default=math.nan),
+            "worst_ratio_cos_1_75": max((x["ratio_cos_1_75"] for x in rows if "event" not in x),
+                                        default=math.nan),
+            "runs_stopped_by_events": sum("event" in x for x in rows),
+            "choices": {"tire": tire, "control": str(control or "none"),
+                        "steering_ratio": car.steering_ratio,
+                        "sis_regression_window_g": [lo, hi],
+                        "sis_speed_control": "drive torque on all four wheels learnt over "
+                        f"up to {iterations} passes (iterative learning), speed held to the "
+                        "stated error", "swd_entry": "coasting from 80 km/h, no torque",
+                        "a_y": "planar lateral acceleration of the body reference point (no "
+                        "roll or sensor-position correction needed)"},
+            "_runs": runs}

@@ -1,0 +1,151 @@
+"""Issue 15 (FMVSS 126 part): the sine-with-dwell metrics on analytic signals, the amplitude
+series, A from the SIS against the steady-state formula, and the procedure end to end."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar.cli import main
+from fullcar.procedures import amplitude_series
+from fullcar.procedures import process_swd
+from fullcar.procedures import swd as S
+from fullcar.procedures import swd_profile
+from fullcar.procedures.fmvss126 import sis_a
+from fullcar.procedures.fmvss126 import sis_run
+
+
+def test_profile_timing_continuity_and_rate():
+    a = 100.0
+    assert swd_profile(S.PERIOD_S / 4, a)[()] == pytest.approx(a)
+    assert swd_profile(S.PERIOD_S / 2, a)[()] == pytest.approx(0.0, abs=1e-9)
+    for tk in (S.T1, S.T2, S.T3):
+        lo, hi = swd_profile([tk - 1e-9, tk + 1e-9], a)
+        assert lo == pytest.approx(hi, abs=1e-6)
+    t = np.arange(0, 2.5, 1e-5)
+    rate = np.abs(np.diff(swd_profile(t, 270.0))).max() / 1e-5
+    assert rate == pytest.approx(S.OMEGA * 270.0, rel=1e-4)  # 1,187.5 deg/s
+    assert np.all(swd_profile(t, a, "cw") == -swd_profile(t, a, "ccw"))
+
+
+def test_amplitude_series_examples():
+    s20 = amplitude_series(20.0)
+    assert s20[0] == 30.0 and s20[-2] == 260.0 and s20[-1] == 270.0 and len(s20) == 25
+    s50 = amplitude_series(50.0)
+    assert s50[:2] == [75.0, 100.0] and s50[-2:] == [275.0, 300.0]
+    assert amplitude_series(46.2)[-1] == 300.0  # 6.5 A = 300.3 > 300
+
+
+@pytest.mark.parametrize("direction", ["ccw", "cw"])
+def test_swd_metrics_on_analytic_signals(direction):
+    """An ideal SWD, a yaw rate rising to a known second peak then decaying exponentially, and
+    a_y growing linearly from BOS: BOS, COS, the peak, both ratios and the displacement come out
+    to 1e-3 of their closed forms."""
+    s = S.SIGN[direction]
+    lead, amp, dt = 1.0, 120.0, 0.001
+    t = np.arange(0, 6.0, dt)
+    sw = swd_profile(t - lead, amp, direction)
+    t_bos = lead + math.asin(5.0 / amp) / S.OMEGA
+    t_cos = lead + S.T3
+    t_r, t_p, peak, tau = lead + S.PERIOD_S / 2, lead + 1.6, 40.0, 0.8
+    yr = np.where(t < t_r, 0.0, -s * peak * np.sin(0.5 * math.pi * (t - t_r) / (t_p - t_r)))
+    yr = np.where(t >= t_p, -s * peak * np.exp(-(t - t_p) / tau), yr)
+    a0 = 3.0
+    ay = np.where(t >= t_bos, s * a0 * (t - t_bos), 0.0)
+    m = process_swd(t, sw, yr, ay, direction, filter_signals=False)
+    assert m.t_bos_s == pytest.approx(t_bos, abs=1e-3)
+    assert m.t_cos_s == pytest.approx(t_cos, abs=1e-3)
+    assert m.yaw_rate_peak_deg_s == pytest.approx(-s * peak, rel=1e-3)
+    assert m.ratio_cos_1_00 == pytest.approx(math.exp(-(t_cos + 1.0 - t_p) / tau), abs=1e-3)
+    assert m.ratio_cos_1_75 == pytest.approx(math.exp(-(t_cos + 1.75 - t_p) / tau), abs=1e-3)
+    assert m.lateral_displacement_m == pytest.approx(s * a0 * 1.07**3 / 6, rel=1e-3)
+    row = S.judge_swd(m, amp, 20.0, direction)
+    assert row["responsiveness_applies"] and row["pass"] is (
+        m.ratio_cos_1_00 <= 0.35 and m.ratio_cos_1_75 <= 0.20 and a0 * 1.07**3 / 6 >= 1.83)
+
+
+def test_small_amplitude_zeroing_range_stays_before_the_steer():
+    """At 23 deg the first lobe's rate (peak 102 deg/s) stays above 75 deg/s for under 200 ms;
+    the zeroing range must still end before the steer (else BOS and COS are lost)."""
+    t = np.arange(0, 6.0, 0.005)
+    sw = swd_profile(t - 1.0, 23.25)
+    yr = 0.3 * np.convolve(swd_profile(t - 1.1, 23.25), np.ones(40) / 40, mode="same")
+    m = process_swd(t, sw, yr, np.gradient(np.gradient(yr, t), t), "ccw")
+    assert m.t_bos_s == pytest.approx(1.0 + math.asin(5 / 23.25) / S.OMEGA, abs=0.01)
+    assert m.t_cos_s == pytest.approx(1.0 + S.T3, abs=0.02)  # the 10 Hz filter rounds the kink
+
+
+def test_swd_filters_leave_a_smooth_response_alone():
+    """The phaseless filters (10 Hz steer, 6 Hz yaw rate) change a 0.7 Hz response's metrics by
+    far less than the criteria's resolution."""
+    t = np.arange(0, 6.0, 0.005)
+    sw = swd_profile(t - 1.0, 80.0)
+    yr = 0.5 * np.convolve(swd_profile(t - 1.1, 80.0), np.ones(40) / 40, mode="same")
+    ay = np.gradient(np.gradient(yr, t), t)
+    raw = process_swd(t, sw, yr, ay, "ccw", filter_signals=False)
+    filt = process_swd(t, sw, yr, ay, "ccw")
+    assert filt.t_bos_s == pytest.approx(raw.t_bos_s, abs=0.01)
+    assert filt.ratio_cos_1_00 == pytest.approx(raw.ratio_cos_1_00, abs=0.01)
+
+
+def _bicycle_lag(car, u: float) -> float:
+    """Ramp-response lag (s) of a_y to the steer of the linear bicycle model (total mass and
+    yaw inertia, axle stiffnesses 2 C_alpha): -H'(0) / H(0) of H(s) = C (sI - A)^-1 B + D."""
+    m, iz = car.total_mass, car.yaw_inertia_total
+    a, b = car.cg_to_front_axle, car.cg_to_rear_axle
+    cf, cr = 2 * car.cornering_stiffness_front, 2 * car.cornering_stiffness_rear
+    A = np.array([[-(cf + cr) / (m * u), -u - (a * cf - b * cr) / (m * u)],
+                  [-(a * cf - b * cr) / (iz * u), -(a * a * cf + b * b * cr) / (iz * u)]])
+    B = np.array([cf / m, a * cf / iz])
+    C = A[0] + np.array([0.0, u])
+    ai = np.linalg.inv(A)
+    return float((C @ ai @ ai @ B) / (-C @ ai @ B + B[0]))
+
+
+def test_sis_a_against_the_steady_state_formula_and_the_ramp_lag():
+    """Neutral set on fixed-stiffness linear tires (a near-linear car), speed held at 80 km/h:
+    on a slow 0.5 deg/s ramp A is the steady-state i_s (L a_y / v^2 + K_us a_y) at 0.3 g within
+    3 %; at the regulation's 13.5 deg/s it exceeds it by 13.5 deg/s times the bicycle model's
+    ramp lag (0.69 s for these soft tires) within 10 %: the SIS's A is not a steady-state
+    angle (docs/procedures.md)."""
+    car = fullcar.vehicle("neutral")
+    ay = 0.3 * car.gravity
+    v = 80 / 3.6
+    steady = car.steering_ratio * math.degrees(car.wheelbase * ay / v**2
+                                               + car.understeer_gradient * ay)
+    slow, swa = sis_run(car, "ccw", None, "linear-fixed", 0.4, 8, rate_deg_s=0.5)
+    a_slow = sis_a(slow, swa, car.gravity)
+    assert a_slow["A_deg"] == pytest.approx(steady, rel=0.03)
+    fast, swa = sis_run(car, "ccw", None, "linear-fixed", 0.4, 8)
+    a_fast = sis_a(fast, swa, car.gravity)
+    assert a_fast["A_deg"] - steady == pytest.approx(13.5 * _bicycle_lag(car, v), rel=0.10)
+    assert a_fast["r2"] > 0.99
+    n = int(np.searchsorted(fast.time, 1.0 + a_fast["A_deg"] / 13.5))
+    assert np.abs(fast["u"][:n] * 3.6 - 80.0).max() < 0.1  # 80 +- 2 km/h required
+
+
+def test_fmvss126_end_to_end_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "t"
+    code = main(["test", "fmvss126", "--vehicle", "understeer", "--out", str(out)])
+    v = json.loads((out / "verdict.json").read_text())
+    assert code == (0 if v["pass"] else 1)
+    assert v["A_deg"] == round(np.mean([abs(x["A_deg"]) for x in v["sis"]]), 1)
+    assert len(v["sis"]) == 6 and {x["direction"] for x in v["sis"]} == {"ccw", "cw"}
+    amps = amplitude_series(v["A_deg"])
+    assert [x["amplitude_deg"] for x in v["swd"]] == amps + amps
+    for x in v["swd"]:
+        if "event" not in x:
+            assert x["pass"] == (x["ratio_cos_1_00"] <= 0.35 and x["ratio_cos_1_75"] <= 0.20
+                                 and x["responsiveness_pass"])
+        else:
+            assert x["pass"] is False
+    assert v["pass"] == all(x["pass"] for x in v["swd"])
+    header = (out / f"swd_ccw_{amps[0]:.1f}.csv").read_text().splitlines()[0]
+    assert header.startswith("time [s],steering_wheel_angle_deg [deg],yaw_rate")
+    assert "Sine with dwell" in (out / "index.html").read_text()
+    assert main(["test", "--list"]) == 0 and "fmvss126" in capsys.readouterr().out
+    assert main(["test", "iso9999", "--out", str(tmp_path / "x")]) == 2
