@@ -243,10 +243,17 @@ def _cmd_test(args) -> int:
     out = _prepare_out(args.out, args.force)
     car = _vehicle(args.vehicle, "neutral")
     control = None if args.control in (None, "none") else args.control
-    verdict = PROCEDURES[args.name](car, control=control, tire=args.tire)
+    if args.speed_kph is not None and args.name == "fmvss126":
+        raise CLIError("--speed-kph: FMVSS 126 fixes its speed (80 km/h)")
+    kw = {} if args.speed_kph is None else {"speed_kph": args.speed_kph}
+    verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
     write_procedure(out, verdict, car.name)
-    print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} (A = {verdict['A_deg']:.1f} "
-          f"deg); wrote {out / 'verdict.json'} and {out / 'index.html'}")
+    what = (f"A = {verdict['A_deg']:.1f} deg" if "A_deg" in verdict else
+            f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g")
+    print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} ({what}); wrote "
+          f"{out / 'verdict.json'} and {out / 'index.html'}")
+    if verdict.get("note"):
+        print(f"note: {verdict['note']}", file=sys.stderr)
     return 0 if verdict["pass"] else 1
 
 
@@ -298,6 +305,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--control", default=None, help="none, esc, esc-cv, esc-tv, ...")
     s.add_argument("--tire", default="combined", choices=["linear", "linear-fixed", "pacejka",
                                                           "combined"])
+    s.add_argument("--speed-kph", type=float, help="test speed where the procedure has one "
+                   "to choose (iso4138: default 100)")
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_test)

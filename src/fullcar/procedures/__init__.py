@@ -1,13 +1,16 @@
 """Standard test procedures with verdicts (../shared/procedures.md): so far FMVSS 126 / UN R140
-(slowly increasing steer and sine with dwell). Each procedure returns a verdict dict (``pass``
-and the regulation's quantities); :mod:`fullcar.report.procedure` writes its files."""
+(slowly increasing steer and sine with dwell) and ISO 4138 (constant-speed method). Each
+procedure returns a verdict dict (``pass`` and the standard's quantities);
+:mod:`fullcar.report.procedure` writes its files."""
 
 from .fmvss126 import fmvss126
+from .iso4138 import iso4138
 from .swd import amplitude_series
 from .swd import process_swd
 from .swd import swd_profile
 
-PROCEDURES = {"fmvss126": fmvss126}
+PROCEDURES = {"fmvss126": fmvss126, "iso4138": iso4138}
 """Procedures by the name ``fullcar test NAME`` takes."""
 
-__all__ = ["PROCEDURES", "amplitude_series", "fmvss126", "process_swd", "swd_profile"]
+__all__ = ["PROCEDURES", "amplitude_series", "fmvss126", "iso4138", "process_swd",
+           "swd_profile"]

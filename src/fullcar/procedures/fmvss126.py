@@ -51,21 +51,23 @@ def _road_wheel_table(t, swa_deg, ratio, torque=None, speed_kph=SPEED_KPH):
 
 
 def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iterations: int,
-            rate_deg_s: float = SIS_RATE_DEG_S):
-    """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s), the drive torque (equal on
-    the four wheels) learnt over ``iterations`` passes so that the speed stays at 80 km/h:
+            rate_deg_s: float = SIS_RATE_DEG_S, speed_kph: float = SPEED_KPH,
+            swa_end: float = 162.0):
+    """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s) to ``swa_end`` deg, the drive
+    torque (equal on the four wheels) learnt over ``iterations`` passes so that the speed stays
+    at ``speed_kph`` (80 km/h; ISO 4138's constant-speed method uses the same run):
     tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a rigid
     car, where the speed's slope is 4 tau / (m_T r_o))."""
     s = SIGN[direction]
     g = car.gravity
-    swa_end = 13.5 * 12.0  # 162 deg: past 0.5 g for any car that reaches it
     t = np.arange(0.0, LEAD_S + swa_end / rate_deg_s + DT / 2, DT)
     swa = s * rate_deg_s * np.clip(t - LEAD_S, 0.0, None)
     tq = np.zeros((t.size, 4))
-    u_ref = SPEED_KPH / 3.6
+    u_ref = speed_kph / 3.6
     k = car.total_mass * car.tire_radius / 4.0
     for _ in range(iterations):
-        r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq), control=control,
+        r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq, speed_kph),
+                     control=control,
                      tire=tire, dt=DT)
         n = r.time.size
         e = np.zeros(t.size)
@@ -77,8 +79,8 @@ def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iteration
         tq = np.clip(tq + corr[:, None], -lim, lim)
         if np.abs(e[:n][np.abs(r["ay"]) <= end_g * g]).max() < 0.1 / 3.6:
             break
-    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq), control=control,
-                 tire=tire, dt=DT)
+    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq, speed_kph),
+                 control=control, tire=tire, dt=DT)
     return r, swa[: r.time.size]
 
 

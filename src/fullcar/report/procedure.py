@@ -51,6 +51,13 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                               for x in swd}, out / name, "time [s]", "yaw rate [deg/s]",
                              f"sine with dwell, {direction} first, every amplitude")
             files.append(name)
+    ramps = [x for x in runs if x.label.startswith("iso4138_")]
+    if ramps:
+        name = "iso4138_swa_ay.png"
+        procedure_figure({x.label: (np.abs(x.result["ay"]), np.abs(x.swa_deg)) for x in ramps},
+                         out / name, "|a_y| [m/s^2]", "|steering-wheel angle| [deg]",
+                         "ISO 4138 constant speed, quasi-steady steer ramp")
+        files.append(name)
     sis = [x for x in runs if x.label.startswith("sis_")]
     if sis:
         name = "sis_swa_ay.png"
@@ -68,6 +75,8 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
 
 
 def _page(v: dict, files: list[str]) -> str:
+    if v["procedure"] != "fmvss126":
+        return _generic_page(v, files)
     e = html.escape
     rows = "".join(
         "<tr>" + "".join(f"<td>{e(_fmt(x.get(k)))}</td>" for k in
@@ -91,6 +100,25 @@ def _page(v: dict, files: list[str]) -> str:
             f"[km/h]</th></tr>{sis}</table><h2>Sine with dwell</h2><table border=1><tr>"
             "<th>direction</th><th>amplitude [deg]</th><th>r(COS+1.00)</th><th>r(COS+1.75)</th>"
             "<th>Y(BOS+1.07) [m]</th><th>responsiveness applies</th><th>event</th><th>pass</th>"
+            f"</tr>{rows}</table><div>{figs}</div></body>")
+
+
+def _generic_page(v: dict, files: list[str]) -> str:
+    """A page of the verdict's top-level values, its choices and one table row per run."""
+    e = html.escape
+    top = "".join(f"<tr><td>{e(k)}</td><td>{e(_fmt(x))}</td></tr>" for k, x in v.items()
+                  if not isinstance(x, (dict, list)))
+    choices = "".join(f"<li>{e(k)}: {e(str(c))}</li>" for k, c in v["choices"].items())
+    keys = list(v["runs"][0]) if v.get("runs") else []
+    head = "".join(f"<th>{e(k)}</th>" for k in keys)
+    rows = "".join("<tr>" + "".join(f"<td>{e(_fmt(x.get(k)))}</td>" for k in keys) + "</tr>"
+                   for x in v.get("runs", []))
+    figs = "".join(f"<img src='{e(f)}' style='max-width:49%'>" for f in files
+                   if f.endswith(".png"))
+    return (f"<!doctype html><meta charset='utf-8'><title>fullcar {e(v['procedure'])}</title>"
+            "<body style='font-family:system-ui;max-width:1100px;margin:2em auto'>"
+            f"<h1>{e(v['procedure'].upper())}: {e(v['vehicle'])}</h1><table border=1>{top}"
+            f"</table><h2>Choices</h2><ul>{choices}</ul><h2>Runs</h2><table border=1><tr>{head}"
             f"</tr>{rows}</table><div>{figs}</div></body>")
 
 
