@@ -51,20 +51,15 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                               for x in swd}, out / name, "time [s]", "yaw rate [deg/s]",
                              f"sine with dwell, {direction} first, every amplitude")
             files.append(name)
-    ramps = [x for x in runs if x.label.startswith("iso4138_")]
-    if ramps:
-        name = "iso4138_swa_ay.png"
-        procedure_figure({x.label: (np.abs(x.result["ay"]), np.abs(x.swa_deg)) for x in ramps},
-                         out / name, "|a_y| [m/s^2]", "|steering-wheel angle| [deg]",
-                         "ISO 4138 constant speed, quasi-steady steer ramp")
-        files.append(name)
-    sis = [x for x in runs if x.label.startswith("sis_")]
-    if sis:
-        name = "sis_swa_ay.png"
-        procedure_figure({x.label: (np.abs(x.result["ay"]), np.abs(x.swa_deg)) for x in sis},
-                         out / name, "|a_y| [m/s^2]", "|steering-wheel angle| [deg]",
-                         "slowly increasing steer at 80 km/h")
-        files.append(name)
+    for prefix, name, title in (("iso4138_", "iso4138_swa_ay.png",
+                                 "ISO 4138 constant speed, quasi-steady steer ramp"),
+                                ("sis_", "sis_swa_ay.png", "slowly increasing steer at 80 km/h")):
+        ramps = [x for x in runs if x.label.startswith(prefix)]
+        if ramps:
+            procedure_figure({x.label: (np.abs(x.result["ay"]), np.abs(x.swa_deg))
+                              for x in ramps}, out / name, "|a_y| [m/s^2]",
+                             "|steering-wheel angle| [deg]", title)
+            files.append(name)
     body = {k: v for k, v in verdict.items() if k != "_runs"}
     body["vehicle"] = vehicle_name
     write_text(out / "verdict.json", json.dumps(_clean(body), indent=2))
