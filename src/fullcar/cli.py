@@ -248,8 +248,13 @@ def _cmd_test(args) -> int:
     kw = {} if args.speed_kph is None else {"speed_kph": args.speed_kph}
     verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
     write_procedure(out, verdict, car.name)
-    what = (f"A = {verdict['A_deg']:.1f} deg" if "A_deg" in verdict else
-            f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g")
+    if "A_deg" in verdict:
+        what = f"A = {verdict['A_deg']:.1f} deg"
+    elif "understeer_gradient_deg_per_g" in verdict:
+        what = f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g"
+    else:
+        what = (f"yaw-rate response time {verdict['runs'][0]['yaw_rate_response_time_s']:.3f} "
+                "s")
     print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} ({what}); wrote "
           f"{out / 'verdict.json'} and {out / 'index.html'}")
     if verdict.get("note"):
@@ -306,7 +311,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tire", default="combined", choices=["linear", "linear-fixed", "pacejka",
                                                           "combined"])
     s.add_argument("--speed-kph", type=float, help="test speed where the procedure has one "
-                   "to choose (iso4138: default 100)")
+                   "to choose (iso4138: default 100, iso7401: 80)")
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_test)

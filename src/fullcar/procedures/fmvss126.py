@@ -55,20 +55,28 @@ def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iteration
             swa_end: float = 162.0):
     """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s) to ``swa_end`` deg, the drive
     torque (equal on the four wheels) learnt over ``iterations`` passes so that the speed stays
-    at ``speed_kph`` (80 km/h; ISO 4138's constant-speed method uses the same run):
-    tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a rigid
-    car, where the speed's slope is 4 tau / (m_T r_o))."""
+    at ``speed_kph`` (80 km/h; ISO 4138's constant-speed method uses the same run), see
+    :func:`held_speed_run`."""
     s = SIGN[direction]
-    g = car.gravity
     t = np.arange(0.0, LEAD_S + swa_end / rate_deg_s + DT / 2, DT)
     swa = s * rate_deg_s * np.clip(t - LEAD_S, 0.0, None)
+    return held_speed_run(car, t, swa, control, tire, speed_kph, iterations, end_g)
+
+
+def held_speed_run(car: Vehicle, t, swa, control, tire, speed_kph: float, iterations: int,
+                   end_g: float = math.inf):
+    """Simulate the steering-wheel angle ``swa`` (deg) over ``t`` (s) at ``speed_kph`` held by
+    a drive torque, equal on the four wheels, learnt over up to ``iterations`` passes:
+    tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a rigid car,
+    where the speed's slope is 4 tau / (m_T r_o)), until the speed error stays under 0.1 km/h
+    where |a_y| <= ``end_g``. Returns (result, swa up to the result's end)."""
+    g = car.gravity
     tq = np.zeros((t.size, 4))
     u_ref = speed_kph / 3.6
     k = car.total_mass * car.tire_radius / 4.0
     for _ in range(iterations):
         r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq, speed_kph),
-                     control=control,
-                     tire=tire, dt=DT)
+                     control=control, tire=tire, dt=DT)
         n = r.time.size
         e = np.zeros(t.size)
         e[:n] = u_ref - r["u"]

@@ -51,6 +51,12 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                               for x in swd}, out / name, "time [s]", "yaw rate [deg/s]",
                              f"sine with dwell, {direction} first, every amplitude")
             files.append(name)
+    steps = [x for x in runs if x.label.startswith("iso7401_step")]
+    if steps:
+        procedure_figure({x.label: (x.result.time, np.degrees(x.result["yaw_rate"]))
+                          for x in steps}, out / "iso7401_step_yaw_rate.png", "time [s]",
+                         "yaw rate [deg/s]", "ISO 7401 step steer")
+        files.append("iso7401_step_yaw_rate.png")
     for prefix, name, title in (("iso4138_", "iso4138_swa_ay.png",
                                  "ISO 4138 constant speed, quasi-steady steer ramp"),
                                 ("sis_", "sis_swa_ay.png", "slowly increasing steer at 80 km/h")):
@@ -101,8 +107,11 @@ def _page(v: dict, files: list[str]) -> str:
 def _generic_page(v: dict, files: list[str]) -> str:
     """A page of the verdict's top-level values, its choices and one table row per run."""
     e = html.escape
-    top = "".join(f"<tr><td>{e(k)}</td><td>{e(_fmt(x))}</td></tr>" for k, x in v.items()
-                  if not isinstance(x, (dict, list)))
+    flat = {k: x for k, x in v.items() if not isinstance(x, (dict, list))}
+    for k, x in v.items():
+        if isinstance(x, dict) and k != "choices":
+            flat.update({f"{k}: {kk}": xx for kk, xx in x.items()})
+    top = "".join(f"<tr><td>{e(k)}</td><td>{e(_fmt(x))}</td></tr>" for k, x in flat.items())
     choices = "".join(f"<li>{e(k)}: {e(str(c))}</li>" for k, c in v["choices"].items())
     keys = list(v["runs"][0]) if v.get("runs") else []
     head = "".join(f"<th>{e(k)}</th>" for k in keys)
