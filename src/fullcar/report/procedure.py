@@ -51,12 +51,15 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                               for x in swd}, out / name, "time [s]", "yaw rate [deg/s]",
                              f"sine with dwell, {direction} first, every amplitude")
             files.append(name)
-    steps = [x for x in runs if x.label.startswith("iso7401_step")]
-    if steps:
-        procedure_figure({x.label: (x.result.time, np.degrees(x.result["yaw_rate"]))
-                          for x in steps}, out / "iso7401_step_yaw_rate.png", "time [s]",
-                         "yaw rate [deg/s]", "ISO 7401 step steer")
-        files.append("iso7401_step_yaw_rate.png")
+    for prefix, name, sig, label, title in (
+            ("iso7401_step", "iso7401_step_yaw_rate.png", "yaw_rate", "yaw rate [deg/s]",
+             "ISO 7401 step steer"),
+            ("fishhook_", "fishhook_roll.png", "roll", "roll [deg]", "fishhook, every run")):
+        sel = [x for x in runs if x.label.startswith(prefix)]
+        if sel:
+            procedure_figure({x.label: (x.result.time, np.degrees(x.result[sig])) for x in sel},
+                             out / name, "time [s]", label, title)
+            files.append(name)
     for prefix, name, title in (("iso4138_", "iso4138_swa_ay.png",
                                  "ISO 4138 constant speed, quasi-steady steer ramp"),
                                 ("sis_", "sis_swa_ay.png", "slowly increasing steer at 80 km/h")):
