@@ -143,6 +143,14 @@ def main() -> None:
         v = fmvss126(fullcar.vehicle(preset), control=ctrl)
         line(f"{preset}, control {ctrl or 'none'}: {len(v['swd'])} SWD runs",
              f"{time.perf_counter() - t0:8.2f} s")
+    from fullcar.procedures import iso3888
+
+    for ctrl in (None, "esc"):
+        v = iso3888(fullcar.vehicle("oversteer"), part=2, control=ctrl)
+        t0 = time.perf_counter()
+        v = iso3888(fullcar.vehicle("oversteer"), part=2, control=ctrl)
+        line(f"ISO 3888-2 speed search, oversteer, control {ctrl or 'none'}: "
+             f"{len(v['runs'])} runs", f"{time.perf_counter() - t0:8.2f} s")
 
     print("\n5. start-up")
     with tempfile.TemporaryDirectory() as d:

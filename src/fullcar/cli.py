@@ -245,16 +245,34 @@ def _cmd_test(args) -> int:
     control = None if args.control in (None, "none") else args.control
     if args.speed_kph is not None and args.name == "fmvss126":
         raise CLIError("--speed-kph: FMVSS 126 fixes its speed (80 km/h)")
+    if args.speed_kph is not None and args.name.startswith("iso3888"):
+        raise CLIError("--speed-kph: ISO 3888 finds the highest speed it passes")
     kw = {} if args.speed_kph is None else {"speed_kph": args.speed_kph}
+    if args.method is not None:
+        if args.name != "iso4138":
+            raise CLIError("--method: only iso4138 has methods (constant-speed, "
+                           "constant-radius)")
+        kw["method"] = args.method
+    if args.radius_m is not None:
+        if args.name != "iso4138" or args.method != "constant-radius":
+            raise CLIError("--radius-m: only iso4138 --method constant-radius has a radius")
+        kw["radius"] = args.radius_m
     verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
     write_procedure(out, verdict, car.name)
     if "A_deg" in verdict:
         what = f"A = {verdict['A_deg']:.1f} deg"
+    elif "highest_speed_kph" in verdict:
+        best = verdict["highest_speed_kph"]
+        what = ("no speed passed" if best is None else
+                f"highest entry speed passed {best:.1f} km/h")
     elif "understeer_gradient_deg_per_g" in verdict:
         what = f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g"
-    else:
+    elif verdict.get("runs"):
         what = (f"yaw-rate response time {verdict['runs'][0]['yaw_rate_response_time_s']:.3f} "
                 "s")
+    else:
+        what = ("yaw-rate resonance "
+                f"{verdict['frequency_response']['resonance_frequency_hz']:.2f} Hz")
     print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} ({what}); wrote "
           f"{out / 'verdict.json'} and {out / 'index.html'}")
     if verdict.get("note"):
@@ -312,6 +330,10 @@ def build_parser() -> argparse.ArgumentParser:
                                                           "combined"])
     s.add_argument("--speed-kph", type=float, help="test speed where the procedure has one "
                    "to choose (iso4138: default 100, iso7401: 80)")
+    s.add_argument("--method", choices=["constant-speed", "constant-radius"],
+                   help="iso4138's method (default constant-speed; constant-radius: 100 m)")
+    s.add_argument("--radius-m", type=float, help="iso4138 constant-radius circle, m (100 "
+                   "preferred, 40 the alternative)")
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_test)

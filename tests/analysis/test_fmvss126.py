@@ -3,6 +3,7 @@ series, A from the SIS against the steady-state formula, and the procedure end t
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -126,6 +127,21 @@ def test_sis_a_against_the_steady_state_formula_and_the_ramp_lag():
     assert a_fast["r2"] > 0.99
     n = int(np.searchsorted(fast.time, 1.0 + a_fast["A_deg"] / 13.5))
     assert np.abs(fast["u"][:n] * 3.6 - 80.0).max() < 0.1  # 80 +- 2 km/h required
+
+
+def test_sis_a_of_a_near_linear_car_is_the_steady_state_angle():
+    """The acceptance line as written: a near-linear car, fixed linear tires ten times as stiff
+    (260 kN/rad: a ramp lag of 0.018 s, so 13.5 deg/s x lag is 2 % of A), at the regulation's
+    13.5 deg/s: A is i_s (L a_y / v^2 + K_us a_y) at 0.3 g within 3 %."""
+    base = fullcar.vehicle("neutral")
+    car = dataclasses.replace(base, cornering_stiffness_front=10 * base.cornering_stiffness_front,
+                              cornering_stiffness_rear=10 * base.cornering_stiffness_rear)
+    ay, v = 0.3 * car.gravity, 80 / 3.6
+    steady = car.steering_ratio * math.degrees(car.wheelbase * ay / v**2
+                                               + car.understeer_gradient * ay)
+    assert 13.5 * _bicycle_lag(car, v) < 0.02 * steady
+    r, swa = sis_run(car, "ccw", None, "linear-fixed", 0.4, 8)
+    assert sis_a(r, swa, car.gravity)["A_deg"] == pytest.approx(steady, rel=0.03)
 
 
 def test_fmvss126_end_to_end_from_the_command_line(tmp_path, capsys):

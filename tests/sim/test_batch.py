@@ -69,3 +69,30 @@ def test_metrics_only_memory_is_bounded(oversteer):
     # per run: metrics + events (+ a 2001 x 8 preview table while it runs) -> far below 2 GB for
     # 10,000 runs: 10,000 x (13 + 4) x 8 B of results
     assert sum(len(r.metrics) for r in res) == 600 * 13
+
+
+@pytest.mark.parametrize("control", [None, "esc+amc"])
+def test_batch_over_maneuvers_equals_single_runs(oversteer, control):
+    """A list of maneuvers (different table lengths, speeds, inputs; one duration) runs as one
+    batch and gives each single run bit for bit, the AMC's deterministic preview included."""
+    mans = [M.step_steer(speed_kph=80, steer_deg=1.0).with_duration(2.0),
+            M.sine_steer(speed_kph=60, amplitude_deg=2.0).with_duration(2.0),
+            M.straight(speed_kph=40, duration=2.0)]
+    batch = fullcar.simulate(oversteer, mans, control=control, tire="combined")
+    assert [r.meta["maneuver"] for r in batch][0] == ["step-steer", "sine-steer", "straight"]
+    for m, rb in zip(mans, batch, strict=True):
+        rs = fullcar.simulate(oversteer, m, control=control, tire="combined")
+        assert np.array_equal(rs.states, rb.states)
+        assert np.array_equal(rs["steer"], rb["steer"]) and rs.metrics == rb.metrics
+
+
+def test_batch_over_maneuvers_refuses_what_it_cannot_run(oversteer):
+    a = M.straight(speed_kph=40, duration=2.0)
+    with pytest.raises(ValueError, match="share a duration"):
+        fullcar.simulate(oversteer, [a, a.with_duration(3.0)])
+    with pytest.raises(ValueError, match="same length"):
+        fullcar.simulate([oversteer] * 2, [a] * 3)
+    bump = M.road_bump(a, height=0.05)
+    with pytest.raises(ValueError, match="one road"):
+        fullcar.simulate(oversteer, [a, bump], control="amc")
+    assert len(fullcar.simulate(oversteer, [a, bump])) == 2  # fine without the preview

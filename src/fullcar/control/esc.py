@@ -65,6 +65,20 @@ rear axle apart), or the thesis's single linear C_alpha (the vehicle's
 ``cornering_stiffness_front``, 26 kN/rad for the presets); a number (N/rad per tire) also works."""
 
 
+def plant_stiffnesses(vehicle, tire=None) -> tuple[float, float]:
+    """(front, rear) cornering stiffness per tire of the simulation's tire (name, code,
+    Pacejka89) at the vehicle's static loads, N/rad: the vehicle's linear stiffnesses for a
+    linear tire, the slope at zero slip of the Pacejka curve otherwise (default: pacejka)."""
+    name, _, model = tire if tire is not None else ("pacejka", None, None)
+    if name in ("linear", "linear-fixed"):
+        return vehicle.cornering_stiffness_front, vehicle.cornering_stiffness_rear
+    from ..tires import Pacejka89
+
+    model = model or Pacejka89()
+    fz = vehicle.static_wheel_loads
+    return model.cornering_stiffness(fz[0]), model.cornering_stiffness(fz[2])
+
+
 class ESC:
     """Sliding-mode ESC for ``vehicle``, ``variant`` in {"variable", "constant", "tv"},
     ``reference`` (:data:`REFERENCES` or N/rad), with gains as keyword arguments (see
@@ -133,14 +147,7 @@ class ESC:
             return float(self.reference), float(self.reference)
         if self.reference == "thesis":
             return v.cornering_stiffness_front, v.cornering_stiffness_front
-        name, _, model = tire if tire is not None else ("pacejka", None, None)
-        if name in ("linear", "linear-fixed"):
-            return v.cornering_stiffness_front, v.cornering_stiffness_rear
-        from ..tires import Pacejka89
-
-        model = model or Pacejka89()
-        fz = v.static_wheel_loads
-        return model.cornering_stiffness(fz[0]), model.cornering_stiffness(fz[2])
+        return plant_stiffnesses(v, tire)
 
     def slip_target(self, tire=None) -> float:
         """The slip control's target |slip ratio|: the gain if set, else where the tire's

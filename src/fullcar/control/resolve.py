@@ -7,10 +7,14 @@ import numpy as np
 
 from ..errors import InputError
 from ..errors import InputTypeError
+from ..layouts.control import CD_PATH_AT
 from ..layouts.control import N_CE
 from .amc import AMC
+from .driver import DRIVERS
+from .driver import pack_driver
 from .esc import ESC
 from .step import CTRL_AMC
+from .step import CTRL_DRIVER
 from .step import CTRL_ESC
 from .step import CTRL_NONE
 
@@ -31,7 +35,8 @@ CONTROLLERS = {
 
 _ESC_NAMES = {"esc": "variable", "esc-cv": "constant", "esc-tv": "tv"}
 _KINDS = ((ESC, CTRL_ESC, "7dof-v", "a horizontal plant (14dof or 7dof-h)"),
-          (AMC, CTRL_AMC, "7dof-h", "a vertical plant (14dof or 7dof-v)"))
+          (AMC, CTRL_AMC, "7dof-h", "a vertical plant (14dof or 7dof-v)"),
+          (DRIVERS, CTRL_DRIVER, "7dof-v", "a horizontal plant (14dof or 7dof-h)"))
 """Controller classes: bit of the controller code, the plant they cannot run on, what they
 need."""
 
@@ -70,6 +75,7 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
     code = CTRL_NONE
     names: list[str] = []
     amcs = []
+    drivers: list = []
     by_vehicle: dict = {}
     for v in vehicles:
         # one set of controller objects (and so one design) per distinct vehicle
@@ -94,20 +100,24 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
         code = CTRL_NONE
         names = []
         amc = None
+        drv = None
         for c in ctrls:
             kind = next((k for k in _KINDS if isinstance(c, k[0])), None)
             if kind is None:
                 raise InputTypeError(f"control must be a name or a fullcar controller, got "
                                 f"{type(c).__name__}")
             cls, bit, wrong_model, need = kind
+            cname = "driver" if bit == CTRL_DRIVER else cls.__name__
             if code & bit:
-                raise InputError(f"only one {cls.__name__} may be given")
+                raise InputError(f"only one {cname} may be given")
             if model == wrong_model:
-                raise InputError(f"the {cls.__name__} needs {need}")
+                raise InputError(f"the {cname} needs {need}")
             code |= bit
             names.append(c.describe() if hasattr(c, "describe") else c.name)
             if cls is ESC:
                 block = c.params(tire)
+            elif bit == CTRL_DRIVER:
+                drv = (c, v)
             else:
                 extra = c.params(dt=dt, model=model, maneuver=maneuver,
                                  static=None if statics is None else statics[b],
@@ -116,6 +126,16 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
                 amc = c
         rows.append(np.concatenate([block, extra]))
         amcs.append(amc)
+        drivers.append(drv)
+    n = max(r.size for r in rows)
+    if code & CTRL_DRIVER:
+        # the driver's path table, then its block, end every row (docs/drivers.md)
+        width = max(d[0].path.x.size for d in drivers)
+        packed = [pack_driver(d[0], d[1], width, tire) for d in drivers]
+        for _, blk in packed:
+            blk[CD_PATH_AT] = n
+        rows = [np.concatenate([r, np.zeros(n - r.size), path, blk])
+                for r, (path, blk) in zip(rows, packed, strict=True)]
     n = max(r.size for r in rows)
     cp = np.zeros((nb, n))
     for b, r in enumerate(rows):

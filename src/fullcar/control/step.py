@@ -5,12 +5,15 @@ from __future__ import annotations
 from numba import njit
 
 from .amc_kernels import amc_step
+from .driver_kernels import driver_step
 from .esc_kernels import esc_step
 
 CTRL_NONE = 0
 CTRL_ESC = 1
 CTRL_AMC = 2
-"""Controller codes, a bit field: ESC and AMC run side by side when both bits are set."""
+CTRL_DRIVER = 4
+"""Controller codes, a bit field: the driver, the ESC and the AMC run side by side when their
+bits are set (the driver first; the ESC reads the steer of the previous sample)."""
 
 
 @njit(cache=True)
@@ -18,6 +21,8 @@ def control_step(ctrl, k, dt, row, s, cp, cs, cout):
     """Update the held controller outputs ``cout`` (``O_*``) at sample k (period dt, s) from the
     measured signal ``row`` (``G_*``) and the stage inputs ``s`` (``S_*``); ``cp`` the packed
     parameters, ``cs`` the memory of the run's controllers."""
+    if ctrl & CTRL_DRIVER:
+        driver_step(k, dt, row, cp, cs, cout)
     if ctrl & CTRL_ESC:
         esc_step(dt, row, cp, cs, cout)
     if ctrl & CTRL_AMC:

@@ -23,6 +23,9 @@ COUT = Layout("controller outputs", "O_", "COUT", [
     scalar("surface", "rad/s", "ESC sliding surface"),
     scalar("roll_ref", "rad", "AMC desired roll"),
     scalar("pitch_ref", "rad", "AMC desired pitch"),
+    scalar("steer", "rad", "driver road-wheel steer command, added to the maneuver's"),
+    corner("drive", "N m", "driver speed-control torque (drive +, brake -), added to the "
+           "maneuver's"),
 ])
 COUT.export(globals())
 
@@ -115,5 +118,55 @@ MEMORY = Layout("controller memory", "CS_", "CSTATE", [
     scalar("amc_th", "rad", "AMC: shaped desired pitch of the last sample"),
     scalar("amc_ph", "rad", "AMC: shaped desired roll of the last sample"),
     block("amc_rate", PREVIEW_Z.size, "[z]/sample", "AMC: low-passed rate of change of z"),
+    scalar("drv_init", "-", "driver: 1 after the first sample"),
+    scalar("drv_hint", "-", "driver: path segment of the car's closest point"),
+    scalar("drv_int", "m s", "driver: integral of the lateral error (point follower)"),
+    scalar("drv_prev", "m", "driver: lateral error of the previous sample"),
+    scalar("drv_steer", "rad", "driver: road-wheel steer after the lag and the rate limit"),
+    scalar("drv_vint", "m", "driver: integral of the speed error"),
+    scalar("drv_v0", "m/s", "driver: speed at the first sample (the held speed by default)"),
+    scalar("drv_off", "-", "driver: 1 once the speed control has released"),
 ])
 MEMORY.export(globals())
+
+DRIVER_PARAMS = Layout("path-following driver parameters (the last block of the controller "
+                       "vector; its path table sits before it)", "CD_", "CD", [
+    scalar("law", "-", "lateral law code (DRV_POINT, DRV_MACADAM)"),
+    scalar("path_at", "-", "index of the path table (n, N_PATH) in the controller vector"),
+    scalar("npath", "-", "rows of the path table"),
+    scalar("lookahead", "m", "point follower: least sentinel distance ahead of the reference "
+           "point"),
+    scalar("lookahead_time", "s", "point follower: sentinel distance per m/s of speed"),
+    scalar("wheelbase", "m", "point follower: wheelbase for the default gain"),
+    scalar("kp", "rad/m", "point follower: proportional gain on the sentinel's lateral error "
+           "(NaN: 2 wheelbase / distance^2)"),
+    scalar("ki", "rad/(m s)", "point follower: integral gain"),
+    scalar("kd", "rad s/m", "point follower: derivative gain"),
+    scalar("preview", "s", "optimal preview: preview time T"),
+    scalar("npoints", "-", "optimal preview: error points over (0, T]"),
+    scalar("mass", "kg", "optimal preview model: total mass"),
+    scalar("iz", "kg m^2", "optimal preview model: yaw inertia"),
+    scalar("lf", "m", "optimal preview model: c.g. to front axle"),
+    scalar("lr", "m", "optimal preview model: c.g. to rear axle"),
+    scalar("cf", "N/rad", "optimal preview model: front axle cornering stiffness"),
+    scalar("cr", "N/rad", "optimal preview model: rear axle cornering stiffness"),
+    scalar("lag", "s", "first-order steering lag (0: none)"),
+    scalar("max_steer", "rad", "road-wheel steer limit"),
+    scalar("max_rate", "rad/s", "road-wheel steer rate limit (0: none)"),
+    scalar("speed_on", "-", "1: speed control on"),
+    scalar("v_ref", "m/s", "held speed (NaN: the speed at the first sample)"),
+    scalar("accel", "m/s^2", "ramp of the speed reference after the start"),
+    scalar("kpv", "N m s/m", "speed control: total wheel torque per m/s of speed error"),
+    scalar("kiv", "N m/m", "speed control: total wheel torque per m of integrated error"),
+    scalar("release", "m", "path station where the speed control releases (coasting)"),
+    scalar("max_drive", "N m", "drive torque limit per wheel"),
+    scalar("max_brake", "N m", "brake torque limit per wheel"),
+])
+DRIVER_PARAMS.export(globals())
+
+PATH_ROW = Layout("path table row", "PT_", "PATH", [
+    scalar("x", "m", "global X of the path point"),
+    scalar("y", "m", "global Y of the path point"),
+    scalar("s", "m", "station: arc length from the path's start"),
+])
+PATH_ROW.export(globals())

@@ -158,6 +158,14 @@ class Vehicle:
         16.0, unit="-", doc="steering-wheel to road-wheel angle ratio", lo=1, hi=50
     )
     width: float = param(1.8, unit="m", doc="overall vehicle width", lo=0, lo_open=True, hi=5)
+    front_overhang: float = param(
+        0.9, unit="m", doc="front axle to the front bumper (body corner points for course checks)",
+        lo=0, hi=5,
+    )
+    rear_overhang: float = param(
+        1.0, unit="m", doc="rear axle to the rear bumper (body corner points for course checks)",
+        lo=0, hi=5,
+    )
     rolling_resistance: float = param(
         0.0, unit="-", doc="rolling-resistance coefficient (force / vertical load)", lo=0, hi=0.1
     )
@@ -275,6 +283,16 @@ class Vehicle:
     def wheelbase(self) -> float:
         """c + d, m."""
         return self.cg_to_front_axle + self.cg_to_rear_axle
+
+    @property
+    def body_corners(self) -> np.ndarray:
+        """Plan-view corners of the body (front left, front right, rear left, rear right) from
+        the sprung c.g. in the body frame, m, shape (4, 2): x = c + front_overhang or -(d +
+        rear_overhang), y = +-width / 2 (ISO 3888's corridor check)."""
+        xf = self.cg_to_front_axle + self.front_overhang
+        xr = -(self.cg_to_rear_axle + self.rear_overhang)
+        w = self.width / 2.0
+        return np.array([[xf, w], [xf, -w], [xr, w], [xr, -w]])
 
     @property
     def track(self) -> float:

@@ -241,3 +241,25 @@ def procedure_figure(series: dict, path, xlabel: str, ylabel: str, title: str):
     fig.tight_layout()
     _save(fig, path, 100)
     return path
+
+
+def course_figure(lanes: list[dict], runs: dict, path, title: str):
+    """Plan view of a cone course: each gated section's lines (``lanes`` rows: x0_m, x1_m,
+    y_right_m, y_left_m) and the c.g. track of each ``label: (x, y)`` of ``runs``, written to
+    ``path``."""
+    fig = Figure(figsize=(9, 3.5))
+    ax = fig.subplots()
+    for ln in lanes:
+        for y in (ln["y_right_m"], ln["y_left_m"]):
+            ax.plot([ln["x0_m"], ln["x1_m"]], [y, y], color="tab:orange", lw=2)
+            ax.plot([ln["x0_m"], ln["x1_m"]], [y, y], "^", color="tab:orange", ms=5)
+    for label, (x, y) in runs.items():
+        ax.plot(x, y, lw=0.9, label=label)
+    ax.set_xlabel("x along the course [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path, 100)
+    return path

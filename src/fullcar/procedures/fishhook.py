@@ -23,7 +23,7 @@ from .fmvss126 import LEAD_S
 from .fmvss126 import RunRecord
 from .fmvss126 import _road_wheel_table
 from .fmvss126 import sis_a
-from .fmvss126 import sis_run
+from .fmvss126 import sis_runs
 from .swd import SIGN
 
 RATE_DEG_S = 720.0
@@ -47,13 +47,17 @@ def fishhook_profile(t, amp_deg: float, direction: str, t_counter: float) -> np.
     return s * amp_deg * (up - down + back)
 
 
-def _run(car, amp, direction, speed_kph, control, tire, t_counter):
-    t = np.arange(0.0, t_counter + 2 * amp / RATE_DEG_S + 3.0 + 1.0, DT)
-    swa = fishhook_profile(t, amp, direction, t_counter)
+def _runs(car, amp, cases, control, tire, t_counters) -> list:
+    """The fishhooks of ``cases`` [(direction, speed km/h)] with counter-steer times
+    ``t_counters`` (s), one batch over the longest; [(result, swa)]."""
+    t = np.arange(0.0, max(t_counters) + 2 * amp / RATE_DEG_S + 3.0 + 1.0, DT)
+    swas = [fishhook_profile(t, amp, d, tc) for (d, _), tc in zip(cases, t_counters,
+                                                                  strict=True)]
     lim = Limits(liftoff_time=10.0)  # tip-up is judged here, a flying wheel does not stop it
-    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, None, speed_kph),
-                 control=control, tire=tire, dt=DT, limits=lim)
-    return r, swa[: r.time.size]
+    res = simulate(car, [_road_wheel_table(t, swa, car.steering_ratio, None, v)
+                         for swa, (_, v) in zip(swas, cases, strict=True)],
+                   control=control, tire=tire, dt=DT, limits=lim)
+    return [(r, swa[: r.time.size]) for r, swa in zip(res, swas, strict=True)]
 
 
 def _tip_up(r, direction: str) -> tuple[bool, float]:
@@ -70,33 +74,37 @@ def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: 
     direction. ``pass`` = no tip-up."""
     if not isinstance(car, Vehicle):
         raise InputError(f"fishhook(): car must be a fullcar Vehicle, got {type(car).__name__}")
-    a_runs = []
-    for direction in ("ccw", "cw"):
-        r, swa = sis_run(car, direction, control, tire, 0.4, iterations)
-        a_runs.append(sis_a(r, swa, car.gravity)["A_deg"])
+    a_runs = [sis_a(r, swa, car.gravity)["A_deg"]
+              for r, swa in sis_runs(car, ("ccw", "cw"), control, tire, 0.4, iterations)]
     a_deg = round(float(np.mean(a_runs)), 1)
     amp = min(6.5 * a_deg, 540.0)
+    t_hold = LEAD_S + amp / RATE_DEG_S
+    cases = [(d, v) for d in ("ccw", "cw") for v in SPEEDS_KPH]
+    probes = _runs(car, amp, cases, control, tire, [t_hold + DWELL_TIMEOUT_S] * len(cases))
+    t_counters, timed_out = [], []
+    for probe, _ in probes:
+        p = np.abs(probe["roll_rate_body"])
+        ok = (probe.time >= t_hold) & (p <= ROLL_RATE_TRIGGER)
+        t_counters.append(float(probe.time[np.argmax(ok)]) if ok.any() else
+                          t_hold + DWELL_TIMEOUT_S)
+        timed_out.append(not ok.any())
     rows, runs = [], []
-    for direction in ("ccw", "cw"):
-        for speed in SPEEDS_KPH:
-            probe, _ = _run(car, amp, direction, speed, control, tire,
-                            LEAD_S + amp / RATE_DEG_S + DWELL_TIMEOUT_S)
-            t_hold = LEAD_S + amp / RATE_DEG_S
-            p = np.abs(probe["roll_rate_body"])
-            ok = (probe.time >= t_hold) & (p <= ROLL_RATE_TRIGGER)
-            t_counter = float(probe.time[np.argmax(ok)]) if ok.any() else \
-                t_hold + DWELL_TIMEOUT_S
-            r, swa = _run(car, amp, direction, speed, control, tire, t_counter)
-            tip, lift = _tip_up(r, direction)
-            row = {"direction": direction, "speed_kph": speed, "amplitude_deg": amp,
-                   "dwell_s": t_counter - t_hold, "dwell_timed_out": not ok.any(),
-                   "tip_up": tip, "inside_lift_max_m": lift,
-                   "roll_max_deg": float(np.degrees(np.abs(r["roll"]).max())),
-                   "event": str(r.events[0]) if r.events else ""}
-            rows.append(row)
-            runs.append(RunRecord(f"fishhook_{direction}_{speed:.0f}", r, swa, row))
-            if tip:
-                break
+    tipped = set()
+    for (direction, speed), (r, swa), tc, late in zip(
+            cases, _runs(car, amp, cases, control, tire, t_counters), t_counters, timed_out,
+            strict=True):
+        if direction in tipped:
+            continue  # the series stops at the first tip-up per direction
+        tip, lift = _tip_up(r, direction)
+        row = {"direction": direction, "speed_kph": speed, "amplitude_deg": amp,
+               "dwell_s": tc - t_hold, "dwell_timed_out": late,
+               "tip_up": tip, "inside_lift_max_m": lift,
+               "roll_max_deg": float(np.degrees(np.abs(r["roll"]).max())),
+               "event": str(r.events[0]) if r.events else ""}
+        rows.append(row)
+        runs.append(RunRecord(f"fishhook_{direction}_{speed:.0f}", r, swa, row))
+        if tip:
+            tipped.add(direction)
     return {"procedure": "fishhook", "pass": not any(x["tip_up"] for x in rows),
             "A_deg": a_deg, "runs": rows,
             "choices": {"tire": tire, "control": str(control or "none"),

@@ -56,40 +56,63 @@ def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iteration
     """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s) to ``swa_end`` deg, the drive
     torque (equal on the four wheels) learnt over ``iterations`` passes so that the speed stays
     at ``speed_kph`` (80 km/h; ISO 4138's constant-speed method uses the same run), see
-    :func:`held_speed_run`."""
-    s = SIGN[direction]
+    :func:`held_speed_runs`. :func:`sis_runs` runs several directions as one batch."""
+    return sis_runs(car, [direction], control, tire, end_g, iterations, rate_deg_s, speed_kph,
+                    swa_end)[0]
+
+
+def sis_runs(car: Vehicle, directions, control, tire, end_g: float, iterations: int,
+             rate_deg_s: float = SIS_RATE_DEG_S, speed_kph: float = SPEED_KPH,
+             swa_end: float = 162.0) -> list:
+    """:func:`sis_run` for each of ``directions`` ("ccw" / "cw"), one batch; [(result, swa)]."""
     t = np.arange(0.0, LEAD_S + swa_end / rate_deg_s + DT / 2, DT)
-    swa = s * rate_deg_s * np.clip(t - LEAD_S, 0.0, None)
-    return held_speed_run(car, t, swa, control, tire, speed_kph, iterations, end_g)
+    swas = [SIGN[d] * rate_deg_s * np.clip(t - LEAD_S, 0.0, None) for d in directions]
+    return held_speed_runs(car, t, swas, control, tire, speed_kph, iterations, end_g)
 
 
 def held_speed_run(car: Vehicle, t, swa, control, tire, speed_kph: float, iterations: int,
                    end_g: float = math.inf):
-    """Simulate the steering-wheel angle ``swa`` (deg) over ``t`` (s) at ``speed_kph`` held by
-    a drive torque, equal on the four wheels, learnt over up to ``iterations`` passes:
-    tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a rigid car,
-    where the speed's slope is 4 tau / (m_T r_o)), until the speed error stays under 0.1 km/h
-    where |a_y| <= ``end_g``. Returns (result, swa up to the result's end)."""
+    """:func:`held_speed_runs` for one steering-wheel angle ``swa``; (result, swa)."""
+    return held_speed_runs(car, t, [swa], control, tire, speed_kph, iterations, end_g)[0]
+
+
+def held_speed_runs(car: Vehicle, t, swas, control, tire, speed_kph: float, iterations: int,
+                    end_g: float = math.inf) -> list:
+    """Simulate each steering-wheel angle of ``swas`` (deg over ``t``, s) at ``speed_kph``, one
+    batch, held by a drive torque, equal on the four wheels, learnt over up to ``iterations``
+    passes: tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a
+    rigid car, where the speed's slope is 4 tau / (m_T r_o)), each run's torque frozen once its
+    speed error stays under 0.1 km/h where |a_y| <= ``end_g`` (so a batch gives what single
+    runs give). Returns [(result, swa up to the result's end)]."""
     g = car.gravity
-    tq = np.zeros((t.size, 4))
+    tq = [np.zeros((t.size, 4)) for _ in swas]
+    done = [False] * len(swas)
     u_ref = speed_kph / 3.6
     k = car.total_mass * car.tire_radius / 4.0
+    lim = min(car.max_drive_torque, car.max_brake_torque)
+
+    def batch():
+        mans = [_road_wheel_table(t, swa, car.steering_ratio, q, speed_kph)
+                for swa, q in zip(swas, tq, strict=True)]
+        return simulate(car, mans, control=control, tire=tire, dt=DT)
+
     for _ in range(iterations):
-        r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq, speed_kph),
-                     control=control, tire=tire, dt=DT)
-        n = r.time.size
-        e = np.zeros(t.size)
-        e[:n] = u_ref - r["u"]
-        e[n:] = e[n - 1] if n else 0.0
-        corr = 0.8 * k * np.gradient(e, t)  # the speed's slope learnt (|1 - P L| = 0.2)
-        corr = np.convolve(corr, np.ones(20) / 20, mode="same")
-        lim = min(car.max_drive_torque, car.max_brake_torque)
-        tq = np.clip(tq + corr[:, None], -lim, lim)
-        if np.abs(e[:n][np.abs(r["ay"]) <= end_g * g]).max() < 0.1 / 3.6:
+        res = batch()
+        for i, r in enumerate(res):
+            if done[i]:
+                continue
+            n = r.time.size
+            e = np.zeros(t.size)
+            e[:n] = u_ref - r["u"]
+            e[n:] = e[n - 1] if n else 0.0
+            corr = 0.8 * k * np.gradient(e, t)  # the speed's slope learnt (|1 - P L| = 0.2)
+            corr = np.convolve(corr, np.ones(20) / 20, mode="same")
+            tq[i] = np.clip(tq[i] + corr[:, None], -lim, lim)
+            if np.abs(e[:n][np.abs(r["ay"]) <= end_g * g]).max() < 0.1 / 3.6:
+                done[i] = True
+        if all(done):
             break
-    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio, tq, speed_kph),
-                 control=control, tire=tire, dt=DT)
-    return r, swa[: r.time.size]
+    return [(r, swa[: r.time.size]) for r, swa in zip(batch(), swas, strict=True)]
 
 
 def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
@@ -116,12 +139,14 @@ def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
             "samples": int(sel.sum())}
 
 
-def _swd_run(car, amplitude, direction, control, tire):
+def _swd_runs(car, cases, control, tire) -> list:
+    """The sine-with-dwell runs of ``cases`` [(amplitude deg, direction)], coasting from 80
+    km/h, one batch; [(result, swa)]."""
     t = np.arange(0.0, LEAD_S + T3 + 2.5, DT)
-    swa = swd_profile(t - LEAD_S, amplitude, direction)
-    r = simulate(car, _road_wheel_table(t, swa, car.steering_ratio), control=control, tire=tire,
-                 dt=DT)
-    return r, swa[: r.time.size]
+    swas = [swd_profile(t - LEAD_S, amp, direction) for amp, direction in cases]
+    res = simulate(car, [_road_wheel_table(t, swa, car.steering_ratio) for swa in swas],
+                   control=control, tire=tire, dt=DT)
+    return [(r, swa[: r.time.size]) for r, swa in zip(res, swas, strict=True)]
 
 
 def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.2, 0.4),
@@ -139,33 +164,33 @@ def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.
     iterations = Bound(1, 50, integer=True).check("iterations", iterations, "fmvss126()")
     mass_class = mass_class or ("light" if car.total_mass <= 3500 else "heavy")
     runs, sis = [], []
-    for direction in ("ccw", "cw"):
-        for rep in range(3):
-            r, swa = sis_run(car, direction, control, tire, hi, iterations)
-            reg = sis_a(r, swa, car.gravity, (lo, hi))
-            n = int(np.searchsorted(r.time, LEAD_S + reg["A_deg"] / SIS_RATE_DEG_S))
-            reg.update(direction=direction, run=rep + 1,
-                       speed_error_kph=float(np.abs(r["u"][:max(n, 1)] * 3.6 - SPEED_KPH).max()))
-            sis.append(reg)
-            runs.append(RunRecord(f"sis_{direction}_{rep + 1}", r, swa))
+    cases = [(direction, rep) for direction in ("ccw", "cw") for rep in range(3)]
+    for (direction, rep), (r, swa) in zip(cases, sis_runs(
+            car, [c[0] for c in cases], control, tire, hi, iterations), strict=True):
+        reg = sis_a(r, swa, car.gravity, (lo, hi))
+        n = int(np.searchsorted(r.time, LEAD_S + reg["A_deg"] / SIS_RATE_DEG_S))
+        reg.update(direction=direction, run=rep + 1,
+                   speed_error_kph=float(np.abs(r["u"][:max(n, 1)] * 3.6 - SPEED_KPH).max()))
+        sis.append(reg)
+        runs.append(RunRecord(f"sis_{direction}_{rep + 1}", r, swa))
     a_deg = round(float(np.mean([abs(x["A_deg"]) for x in sis])), 1)
     rows = []
-    for direction in ("ccw", "cw"):
-        for amp in amplitude_series(a_deg):
-            r, swa = _swd_run(car, amp, direction, control, tire)
-            label = f"swd_{direction}_{amp:.1f}"
-            if r.events:
+    cases = [(amp, direction) for direction in ("ccw", "cw") for amp in amplitude_series(a_deg)]
+    for (amp, direction), (r, swa) in zip(cases, _swd_runs(car, cases, control, tire),
+                                          strict=True):
+        label = f"swd_{direction}_{amp:.1f}"
+        if r.events:
+            row = {"direction": direction, "amplitude_deg": amp, "pass": False,
+                   "event": str(r.events[0])}
+        else:
+            try:
+                m = process_swd(r.time, swa, np.degrees(r["yaw_rate"]), r["ay"], direction)
+                row = judge_swd(m, amp, a_deg, direction, mass_class)
+            except InputError as e:  # e.g. the yaw rate never reverses: not a pass
                 row = {"direction": direction, "amplitude_deg": amp, "pass": False,
-                       "event": str(r.events[0])}
-            else:
-                try:
-                    m = process_swd(r.time, swa, np.degrees(r["yaw_rate"]), r["ay"], direction)
-                    row = judge_swd(m, amp, a_deg, direction, mass_class)
-                except InputError as e:  # e.g. the yaw rate never reverses: not a pass
-                    row = {"direction": direction, "amplitude_deg": amp, "pass": False,
-                           "event": f"not measurable: {e}"}
-            rows.append(row)
-            runs.append(RunRecord(label, r, swa, row))
+                       "event": f"not measurable: {e}"}
+        rows.append(row)
+        runs.append(RunRecord(label, r, swa, row))
     return {"procedure": "fmvss126", "pass": all(x["pass"] for x in rows), "A_deg": a_deg,
             "sis": sis, "swd": rows, "mass_class": mass_class,
             "worst_ratio_cos_1_00": max((x["ratio_cos_1_00"] for x in rows if "event" not in x),

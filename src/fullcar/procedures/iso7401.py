@@ -19,6 +19,7 @@ from .fmvss126 import DT
 from .fmvss126 import LEAD_S
 from .fmvss126 import RunRecord
 from .fmvss126 import held_speed_run
+from .fmvss126 import held_speed_runs
 from .swd import SIGN
 
 STEP_RATE_DEG_S = 400.0
@@ -49,11 +50,12 @@ def step_metrics(t, resp, steer, t_settle: float = 1.0) -> dict:
             "peak_response_time_s": float(t[imax]) - t0, "overshoot": float(y[imax] - 1.0)}
 
 
-def _step_run(car, amplitude, direction, control, tire, speed_kph, iterations):
+def _step_runs(car, amplitude, directions, control, tire, speed_kph, iterations) -> list:
+    """Step runs of ``amplitude`` (deg) in each of ``directions``, one batch; [(result, swa)]."""
     t = np.arange(0.0, LEAD_S + 10.0, DT)
-    s = SIGN[direction]
-    swa = s * np.clip((t - LEAD_S) * STEP_RATE_DEG_S, 0.0, amplitude)
-    return held_speed_run(car, t, swa, control, tire, speed_kph, iterations)
+    swas = [SIGN[d] * np.clip((t - LEAD_S) * STEP_RATE_DEG_S, 0.0, amplitude)
+            for d in directions]
+    return held_speed_runs(car, t, swas, control, tire, speed_kph, iterations)
 
 
 def frequency_response(t, u, y, nperseg: int) -> tuple:
@@ -76,9 +78,16 @@ def random_steer(t, rms_deg: float, f_max: float = 3.0, seed: int = 0) -> np.nda
     return x * np.clip((t - LEAD_S) / 1.0, 0.0, 1.0)
 
 
+PARTS = ("step", "frequency")
+"""The two halves of ISO 7401 fullcar runs: the step input and the random-input frequency
+response (``fullcar test iso7401-step`` / ``iso7401-frequency``)."""
+
+
 def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: float = 80.0,
-            iterations: int = 6, random_s: float = 120.0, seed: int = 0) -> dict:
-    """ISO 7401 step (both directions) and random-input frequency response on ``car``; the step
+            iterations: int = 6, random_s: float = 120.0, seed: int = 0,
+            parts=PARTS) -> dict:
+    """ISO 7401 step (both directions) and random-input frequency response on ``car`` (``parts``:
+    "step", "frequency" or both); the step
     amplitude is scaled (three times, from the kinematic angle) until the steady-state a_y is 4
     m/s^2; the random input has the
     step amplitude / 2 as RMS, content to 3 Hz, ``random_s`` s (seeded); the speed is held by
@@ -86,16 +95,20 @@ def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
     if not isinstance(car, Vehicle):
         raise InputError(f"iso7401(): car must be a fullcar Vehicle, got {type(car).__name__}")
     speed_kph = Bound(20, 200, "km/h").check("speed_kph", speed_kph, "iso7401()")
+    parts = (parts,) if isinstance(parts, str) else tuple(parts)
+    if not parts or any(p not in PARTS for p in parts):
+        raise InputError(f"iso7401(): parts must be among {', '.join(PARTS)}, got {parts!r}")
     random_s = Bound(20, 3600, "s").check("random_s", random_s, "iso7401()")
     # first guess from the kinematic (neutral-steer) angle, then scaled on the measured a_y,ss
     amp = car.steering_ratio * math.degrees(car.wheelbase / (speed_kph / 3.6) ** 2 * TARGET_AY)
     for _ in range(3):
-        r, _ = _step_run(car, amp, "ccw", control, tire, speed_kph, iterations)
+        r, _ = _step_runs(car, amp, ["ccw"], control, tire, speed_kph, iterations)[0]
         ay_ss = abs(float(r["ay"][r.time >= r.time[-1] - 1.0].mean()))
         amp = min(amp * TARGET_AY / max(ay_ss, 0.1), 270.0)
-    runs, steps = [], []
-    for direction in ("ccw", "cw"):
-        r, swa = _step_run(car, amp, direction, control, tire, speed_kph, iterations)
+    runs, steps, freq = [], [], None
+    dirs = ("ccw", "cw") if "step" in parts else ()
+    for direction, (r, swa) in zip(dirs, _step_runs(car, amp, dirs, control, tire, speed_kph,
+                                                    iterations) if dirs else [], strict=True):
         if r.events:
             raise InputError(f"iso7401(): the {direction} step stopped: {r.events[0]}")
         yr = step_metrics(r.time, np.degrees(r["yaw_rate"]), swa)
@@ -113,6 +126,23 @@ def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
                "tb_factor_s_deg": yr["peak_response_time_s"] * abs(beta_ss)}
         steps.append(row)
         runs.append(RunRecord(f"iso7401_step_{direction}", r, swa, row))
+    if "frequency" in parts:
+        freq = _frequency_run(car, amp, control, tire, speed_kph, iterations, random_s, seed)
+        runs.append(RunRecord("iso7401_random", freq.pop("_result"), freq.pop("_swa"), freq))
+    name = "iso7401" if len(parts) == 2 else f"iso7401-{parts[0]}"
+    return {"procedure": name, "pass": True, "runs": steps, "frequency_response": freq,
+            "choices": {"tire": tire, "control": str(control or "none"),
+                        "speed": f"{speed_kph:g} km/h held by the learnt drive torque",
+                        "step": f"{STEP_RATE_DEG_S:g} deg/s ramp to the amplitude giving a_y,ss "
+                        f"= {TARGET_AY:g} m/s^2; steady state = mean of the last 1 s of 10 s",
+                        "random": f"{random_s:g} s of white noise low-passed at 3 Hz, RMS half "
+                        f"the step amplitude, seed {seed}; Welch, 20 s Hann windows",
+                        "steering_ratio": car.steering_ratio},
+            "_runs": runs}
+
+
+def _frequency_run(car, amp, control, tire, speed_kph, iterations, random_s, seed) -> dict:
+    """The random-input run and its frequency-response characteristics (Welch, 20 s windows)."""
     t = np.arange(0.0, LEAD_S + random_s, DT)
     swa = random_steer(t, amp / 2.0, seed=seed)
     swa *= min(1.0, 0.8 * 45.0 * car.steering_ratio / np.abs(swa).max())  # within the steer range
@@ -135,13 +165,4 @@ def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
             "ay_phase_1hz_deg": float(np.degrees(np.angle(h_a[i1]))),
             "coherence_min_0_1_to_2hz": float(min(coh_r[(f >= 0.1) & (f <= 2.0)].min(),
                                                   coh_a[(f >= 0.1) & (f <= 2.0)].min()))}
-    runs.append(RunRecord("iso7401_random", r, swa, freq))
-    return {"procedure": "iso7401", "pass": True, "runs": steps, "frequency_response": freq,
-            "choices": {"tire": tire, "control": str(control or "none"),
-                        "speed": f"{speed_kph:g} km/h held by the learnt drive torque",
-                        "step": f"{STEP_RATE_DEG_S:g} deg/s ramp to the amplitude giving a_y,ss "
-                        f"= {TARGET_AY:g} m/s^2; steady state = mean of the last 1 s of 10 s",
-                        "random": f"{random_s:g} s of white noise low-passed at 3 Hz, RMS half "
-                        f"the step amplitude, seed {seed}; Welch, 20 s Hann windows",
-                        "steering_ratio": car.steering_ratio},
-            "_runs": runs}
+    return freq | {"_result": r, "_swa": swa}

@@ -29,6 +29,7 @@ def _clean(v):
 def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
     """Write ``verdict`` (from a :data:`fullcar.procedures.PROCEDURES` function) into ``out``;
     returns the file names."""
+    from ..plotting import course_figure
     from ..plotting import procedure_figure
 
     out = Path(out)
@@ -61,13 +62,29 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                              out / name, "time [s]", label, title)
             files.append(name)
     for prefix, name, title in (("iso4138_", "iso4138_swa_ay.png",
-                                 "ISO 4138 constant speed, quasi-steady steer ramp"),
+                                 "ISO 4138, quasi-steady ramp (steer or speed)"),
                                 ("sis_", "sis_swa_ay.png", "slowly increasing steer at 80 km/h")):
         ramps = [x for x in runs if x.label.startswith(prefix)]
         if ramps:
             procedure_figure({x.label: (np.abs(x.result["ay"]), np.abs(x.swa_deg))
                               for x in ramps}, out / name, "|a_y| [m/s^2]",
                              "|steering-wheel angle| [deg]", title)
+            files.append(name)
+    lanes = [x for x in runs if x.label.startswith("iso3888_")]
+    if lanes:
+        # the highest pass and the failures just above it (the speeds the search ended on)
+        best = verdict.get("highest_speed_kph")
+        above = sorted((x for x in lanes if not x.row.get("pass")
+                        and best is not None and x.row["speed_kph"] > best),
+                       key=lambda x: x.row["speed_kph"])[:1]
+        shown = [x for x in lanes if best is not None and x.row["speed_kph"] == best] + above
+        if shown:
+            approach = verdict["approach_m"]
+            name = "iso3888_course.png"
+            course_figure(verdict["lanes"], {
+                f"{x.row['speed_kph']:.1f} km/h ({'pass' if x.row['pass'] else 'fail'})":
+                (x.result["x"] - approach, x.result["y"]) for x in shown}, out / name,
+                verdict["course"])
             files.append(name)
     body = {k: v for k, v in verdict.items() if k != "_runs"}
     body["vehicle"] = vehicle_name

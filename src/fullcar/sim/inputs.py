@@ -7,7 +7,9 @@ import numpy as np
 from numba import njit
 
 from ..layouts.control import N_COUT
+from ..layouts.control import O_DRIVE
 from ..layouts.control import O_FACT
+from ..layouts.control import O_STEER
 from ..layouts.control import O_TORQUE
 from ..layouts.plant import IN_MU
 from ..layouts.plant import IN_MX
@@ -29,7 +31,8 @@ from ..layouts.plant import S_TORQUE
 @njit(cache=True)
 def stage_inputs(t, tt, tab, hint, cout, s):
     """Interpolate the maneuver table (times tt (nk,), s; rows tab (nk, N_INPUT)) at time t into
-    the stage vector s (N_STAGE,) and add the held controller commands cout (``O_*``).
+    the stage vector s (N_STAGE,) and add the held controller commands cout (``O_*``: the
+    ESC's torques, the AMC's forces, the driver's steer and torques).
 
     Linear interpolation between table rows, held at the ends; the road velocity is the slope of
     the piecewise-linear road height (the right-hand slope at a row, 0 outside the table). The
@@ -50,10 +53,10 @@ def stage_inputs(t, tt, tab, hint, cout, s):
     elif f > 1.0:
         f = 1.0
     g = 1.0 - f
-    s[S_STEER] = g * tab[k, IN_STEER] + f * tab[k + 1, IN_STEER]
+    s[S_STEER] = g * tab[k, IN_STEER] + f * tab[k + 1, IN_STEER] + cout[O_STEER]
     for i in range(N_CORNERS):
         s[S_TORQUE + i] = (g * tab[k, IN_TORQUE + i] + f * tab[k + 1, IN_TORQUE + i]
-                           + cout[O_TORQUE + i])
+                           + cout[O_TORQUE + i] + cout[O_DRIVE + i])
         s[S_FACT + i] = cout[O_FACT + i]
         s[S_MU + i] = g * tab[k, IN_MU + i] + f * tab[k + 1, IN_MU + i]
         if inside:

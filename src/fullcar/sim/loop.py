@@ -105,10 +105,31 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
 
 
 @njit(cache=True, parallel=True)
-def run_batch(cfg, settings, X0, P, tc, lin, tt, tab, CP, OUT, XOUT, REC):
+def run_batch(cfg, settings, X0, P, tc, lin, man, CP, OUT, XOUT, REC):
     """:func:`run_single` for every row of X0 (nb, nx) with parameters P (nb, N_PARAM) and
     controller parameters CP (nb, ncp), in parallel; outputs OUT (nb, nrec, N_SIG), XOUT (nb,
-    nrec, nx), REC (nb, N_RECORD). Each run is independent and deterministic, so the results do
-    not depend on the thread count."""
+    nrec, nx), REC (nb, N_RECORD). ``man`` = (TT (nm, nk), TAB (nm, nk, N_INPUT), MI (nb,)
+    int64): the maneuver tables, padded to a common row count (:func:`pad_maneuvers`), and the
+    maneuver of each run. Each run is independent and deterministic, so the results do not
+    depend on the thread count."""
+    tt_all, tab_all, mi = man
     for b in prange(X0.shape[0]):
-        run_single(cfg, settings, X0[b], P[b], tc, lin, tt, tab, CP[b], OUT[b], XOUT[b], REC[b])
+        m = mi[b]
+        run_single(cfg, settings, X0[b], P[b], tc, lin, tt_all[m], tab_all[m], CP[b], OUT[b],
+                   XOUT[b], REC[b])
+
+
+def pad_maneuvers(maneuvers) -> tuple[np.ndarray, np.ndarray]:
+    """(TT (nm, nk), TAB (nm, nk, N_INPUT)) of the maneuvers' tables, each padded to the
+    longest by rows 1 s, 2 s, ... after its last time holding its last row (never reached:
+    the batch's runs share a duration), C-contiguous for :func:`run_batch`."""
+    nk = max(m.time.size for m in maneuvers)
+    tt = np.empty((len(maneuvers), nk))
+    tab = np.empty((len(maneuvers), nk, maneuvers[0].table.shape[1]))
+    for i, m in enumerate(maneuvers):
+        n = m.time.size
+        tt[i, :n] = m.time
+        tt[i, n:] = m.time[-1] + np.arange(1, nk - n + 1)
+        tab[i, :n] = m.table
+        tab[i, n:] = m.table[-1]
+    return tt, tab

@@ -55,6 +55,7 @@ from .expstep import stiff_rate
 from .inputs import road_velocity_samples
 from .integrators import METHODS
 from .integrators import solve_ivp_run
+from .loop import pad_maneuvers
 from .loop import run_batch
 from .record import MT_SLICE
 from .results import BatchResult
@@ -140,13 +141,14 @@ def _initial_wheels(model, x, p, ini) -> None:
             x[io + i] *= 1.0 / (1.0 - k) if k >= 0.0 else 1.0 + k
 
 
-def _initial_states(model, P, tcode, tc, maneuver, inits) -> tuple[np.ndarray, list]:
-    """Initial state per run (static equilibrium, the maneuver's or ``initial``'s speed, lateral
-    velocity and yaw rate, free-rolling wheels unless ``omega_<corner>`` or ``kappa_<corner>``
-    is given) and the initial speeds."""
+def _initial_states(model, P, tcode, tc, maneuvers, inits) -> tuple[np.ndarray, list]:
+    """Initial state per run (static equilibrium, the run's maneuver's or ``initial``'s speed,
+    lateral velocity and yaw rate, free-rolling wheels unless ``omega_<corner>`` or
+    ``kappa_<corner>`` is given) and the initial speeds."""
     X0 = np.empty((len(inits), _NX[model]))
     speeds = []
     for b, ini in enumerate(inits):
+        maneuver = maneuvers[b]
         sp = float(ini.get("speed", maneuver.speed))
         speeds.append(sp)
         X0[b] = initial_state(model, P[b], tcode, tc, speed=sp,
@@ -176,7 +178,8 @@ def _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed) -> 
     return substeps
 
 
-def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str = "14dof",
+def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuver], *,
+             model: str = "14dof",
              tire="pacejka", control=None, dt: float = 0.005, initial=None, log="full",
              method: str = "rk4", substeps: int | None = None, limits: Limits | None = None,
              slip_speed: float = 2.0):
@@ -185,9 +188,10 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     Main arguments
     --------------
     vehicle : Vehicle or list of Vehicle
-        One vehicle, or a list (a parameter batch, run in parallel with the same maneuver).
-    maneuver : Maneuver
-        Inputs over time, duration and initial speed (:mod:`fullcar.maneuvers`).
+        One vehicle, or a list (a parameter batch, run in parallel).
+    maneuver : Maneuver or list of Maneuver
+        Inputs over time, duration and initial speed (:mod:`fullcar.maneuvers`); a list makes a
+        batch (its maneuvers must share a duration).
     model : "14dof" | "7dof-h" | "7dof-v"
     tire : "linear" | "pacejka" (pure slip) | "combined" | a :class:`fullcar.Pacejka89`
         A name uses the shipped Pacejka '89 coefficients; an object its own coefficients,
@@ -228,8 +232,17 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     _choice("method", method, METHODS)
     tire_name, tcode, tm = resolve_tire(tire)
     dt = DT.check("dt", dt, "simulate()")
-    if not isinstance(maneuver, Maneuver):
-        raise InputTypeError(f"maneuver must be a fullcar Maneuver, got {type(maneuver).__name__}")
+    mans = list(maneuver) if isinstance(maneuver, (list, tuple)) else [maneuver]
+    if not mans:
+        raise InputError("simulate(): the maneuver list is empty")
+    for m in mans:
+        if not isinstance(m, Maneuver):
+            raise InputTypeError(f"maneuver must be a fullcar Maneuver, got {type(m).__name__}")
+    for m in mans[1:]:
+        if abs(m.duration - mans[0].duration) > 0.5 * dt:
+            raise InputError(f"simulate(): a batch's maneuvers must share a duration; "
+                             f"'{m.name}' lasts {m.duration:g} s, '{mans[0].name}' "
+                             f"{mans[0].duration:g} s (maneuver.with_duration)")
     slip_speed = SLIP_SPEED.check("slip_speed", slip_speed, "simulate()")
     if limits is not None and not isinstance(limits, Limits):
         raise InputTypeError(f"limits must be a fullcar Limits, got {type(limits).__name__}")
@@ -241,18 +254,23 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     for v in vehicles:
         if not isinstance(v, Vehicle):
             raise InputTypeError(f"vehicle must be a fullcar Vehicle, got {type(v).__name__}")
-        check_torques(v, maneuver)
     inits = initial if isinstance(initial, (list, tuple)) else [{} if initial is None else initial]
     if not inits:
         raise InputError("simulate(): the initial list is empty")
     for ini in inits:
         check_initial(ini)
-    nb = max(len(vehicles), len(inits))
-    if len(vehicles) not in (1, nb) or len(inits) not in (1, nb):
-        raise InputError("vehicle and initial lists must have the same length (or length 1)")
-    batch = isinstance(vehicle, (list, tuple)) or isinstance(initial, (list, tuple))
+    nb = max(len(vehicles), len(inits), len(mans))
+    if len(vehicles) not in (1, nb) or len(inits) not in (1, nb) or len(mans) not in (1, nb):
+        raise InputError("vehicle, maneuver and initial lists must have the same length (or "
+                         "length 1)")
+    batch = any(isinstance(a, (list, tuple)) for a in (vehicle, initial, maneuver))
     vehicles = vehicles * (nb // len(vehicles))
     inits = inits * (nb // len(inits))
+    mi = np.zeros(nb, np.int64) if len(mans) == 1 else np.arange(nb, dtype=np.int64)
+    for pair in {(id(v), int(mi[b])): (v, mans[mi[b]]) for b, v in enumerate(vehicles)}.values():
+        check_torques(*pair)
+    run_mans = [mans[i] for i in mi]
+    maneuver = mans[0]
     kw = dict(model=model, tire=tire, control=control, dt=dt, log=log, method=method,
               substeps=substeps, limits=limits, slip_speed=slip_speed)
 
@@ -261,7 +279,8 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         # logged moments) keep memory bounded
         parts = BatchResult()
         for a in range(0, nb, _CHUNK):
-            parts.extend(simulate(vehicles[a : a + _CHUNK], maneuver,
+            parts.extend(simulate(vehicles[a : a + _CHUNK],
+                                  run_mans[a : a + _CHUNK] if len(mans) > 1 else maneuver,
                                   initial=inits[a : a + _CHUNK], **kw))
         for i, r in enumerate(parts):
             r.meta["run"] = i
@@ -273,7 +292,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
     check_budget(nb, nout, dec, model, control, limits)
     P = np.stack([pack_vehicle(v, slip_speed) for v in vehicles])
     P[:, P_FRICTION] *= tm.mu
-    X0, speeds = _initial_states(model, P, tcode, tc, maneuver, inits)
+    X0, speeds = _initial_states(model, P, tcode, tc, run_mans, inits)
     settings = _settings(vehicles, model, tcode, tm, limits, dt)
     check_schedule(settings, model, dt, slip_speed, limits)
     nsub = _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed)
@@ -285,15 +304,16 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
                                                      tire=tire_spec)
     lin = pack_linear(vehicles[0]) if model == "7dof-v" else np.zeros((1, 1))
     meta = {"vehicle": [v.name for v in vehicles] if batch else vehicles[0].name,
-            "maneuver": maneuver.name, "model": model, "tire": tire_name, "control": ctrl_meta,
+            "maneuver": [m.name for m in run_mans] if len(mans) > 1 else maneuver.name,
+            "model": model, "tire": tire_name, "control": ctrl_meta,
             "dt": dt, "substeps": "auto" if nsub == 0 else nsub, "method": method,
             "slip_speed": slip_speed, "version": __version__}
     if method != "rk4":
         if ctrl_code != 0:
             raise InputError(f"method '{method}' runs the plant only; use method='rk4' with "
                              "controllers")
-        results = [solve_ivp_run(MODELS[model], tcode, X0[b], P[b], tc, lin, maneuver, dt, nout,
-                                 method) for b in range(nb)]
+        results = [solve_ivp_run(MODELS[model], tcode, X0[b], P[b], tc, lin, run_mans[b], dt,
+                                 nout, method) for b in range(nb)]
         out = np.stack([r[0] for r in results])
         xout = np.stack([r[1] for r in results])
         rec = np.full((nb, LR.N_RECORD), np.nan)
@@ -310,18 +330,27 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver, *, model: str
         cfg = LR.RUN_CONFIG.pack({"model": MODELS[model], "tire": tcode, "ctrl": ctrl_code,
                                   "nsub": nsub, "nout": nout, "dec": run_dec}).astype(np.int64)
 
+        man = (*pad_maneuvers(mans), mi)
+
         def run(cp):
-            run_batch(cfg, settings, X0, P, tc, lin, maneuver.time, maneuver.table, cp, out,
-                      xout, rec)
+            run_batch(cfg, settings, X0, P, tc, lin, man, cp, out, xout, rec)
 
         def rebuild(tables):
             return resolve_control(control, vehicles, model=model, dt=dt, maneuver=maneuver,
                                    statics=statics, tables=tables, tire=tire_spec)[1]
 
+        if deterministic:
+            roads = []
+            for m in mans:
+                road = np.empty((nout, N_CORNERS))
+                road_velocity_samples(m.time, m.table, float(dt), road)
+                roads.append(road)
+            if any(not np.array_equal(r, roads[0]) for r in roads[1:]):
+                raise InputError("simulate(): the AMC's deterministic preview needs one road "
+                                 "for the whole batch; these maneuvers' roads differ (run them "
+                                 "apart)")
         run(CP)
         if deterministic:
-            road = np.empty((nout, N_CORNERS))
-            road_velocity_samples(maneuver.time, maneuver.table, float(dt), road)
             meta["preview_passes"] = deterministic_preview(
                 amcs, run, rebuild, out, rec[:, LR.E_NVALID], road=road, dt=dt, dec=run_dec)
     res = BatchResult(_make_result(model, out[b], xout[b], rec[b], dict(meta, run=b),

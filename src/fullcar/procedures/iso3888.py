@@ -1,0 +1,257 @@
+"""ISO 3888-1 double lane change and ISO 3888-2 obstacle avoidance with a driver in the loop
+(../shared/procedures.md section 2; docs/procedures.md): the courses from the vehicle's width,
+the corridor check on the body's corner points with cone strikes as events, and the highest
+entry speed passed, found by k-section in parallel batches.
+
+Course coordinates: x along the course from the entry of section 1, y to the left, the
+reference (entry) lane centred on y = 0, the lane change to the left. In the simulation the
+course is moved ``APPROACH`` m ahead of the car's start.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import maneuvers as M
+from ..control import Path
+from ..control import PreviewDriver
+from ..control import SpeedControl
+from ..errors import Bound
+from ..errors import InputError
+from ..params import Vehicle
+from ..sim.runner import simulate
+from .fmvss126 import DT
+from .fmvss126 import RunRecord
+
+APPROACH = 30.0
+"""m of straight path before the entry of section 1 (the car starts there at the test speed)."""
+RUN_OUT = 30.0
+"""m driven after the last section."""
+OFFSET_DEFINITIONS = ("same-side", "near-line")
+"""ISO 3888-1's 3.5 m lane offset: between the same-side (right) cone lines of sections 1 and 3
+(the usual reading of the standard's Fig. 1, a centre shift of 3.5 + (w3 - w1) / 2), or from
+lane 1's centre line to lane 3's near line (Chrono's demo, a centre shift of 3.5 + w3 / 2)."""
+
+
+@dataclass(frozen=True)
+class Section:
+    """A gated section from x0 to x1 (m) between the cone lines y_right < y_left (m)."""
+
+    name: str
+    x0: float
+    x1: float
+    y_right: float
+    y_left: float
+
+    @property
+    def centre(self) -> float:
+        return 0.5 * (self.y_right + self.y_left)
+
+
+@dataclass(frozen=True)
+class Course:
+    """A cone course: its gated sections in x order (the gaps between them are free)."""
+
+    name: str
+    width: float
+    sections: tuple[Section, ...]
+    definition: str = ""
+
+    @property
+    def length(self) -> float:
+        return self.sections[-1].x1
+
+    def path(self, *, approach: float = APPROACH, run_out: float = RUN_OUT,
+             ds: float = 0.25) -> Path:
+        """The driver's path in simulation coordinates (the car at X = 0, the entry at
+        ``approach``): each section's centre line joined across the gaps by a cosine blend."""
+        x = np.arange(-approach, self.length + run_out + ds / 2, ds)
+        y = np.full(x.size, self.sections[0].centre)
+        for a, b in zip(self.sections[:-1], self.sections[1:], strict=True):
+            f = np.clip((x - a.x1) / (b.x0 - a.x1), 0.0, 1.0)
+            y = np.where(x >= a.x1, a.centre + (b.centre - a.centre) * 0.5 * (1 - np.cos(
+                math.pi * f)), y)
+        return Path(x + approach, y, name=self.name)
+
+    def strikes(self, result, car: Vehicle, *, approach: float = APPROACH) -> list[dict]:
+        """Cone strikes of a run: for each body corner (:attr:`Vehicle.body_corners`, roll and
+        pitch neglected) and gated section, every interval of samples where the corner is in
+        the section's x-range and outside its lines is one strike, reported at its first
+        sample: time (s), corner, section, side, the corner's course position (m) and the
+        largest excursion beyond the line (m)."""
+        X = result["x"] - approach
+        Y = result["y"]
+        c, s = np.cos(result["yaw"]), np.sin(result["yaw"])
+        out = []
+        for j, (bx, by) in enumerate(car.body_corners):
+            px = X + c * bx - s * by
+            py = Y + s * bx + c * by
+            for sec in self.sections:
+                inside = (px >= sec.x0) & (px <= sec.x1)
+                for side, over in (("left", py - sec.y_left), ("right", sec.y_right - py)):
+                    bad = inside & (over > 0)
+                    if not bad.any():
+                        continue
+                    edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int),
+                                                                  [0]])))
+                    for a, b in zip(edges[::2], edges[1::2], strict=True):
+                        out.append({"time_s": float(result.time[a]),
+                                    "corner": ("front_left", "front_right", "rear_left",
+                                               "rear_right")[j],
+                                    "section": sec.name, "side": side,
+                                    "x_m": float(px[a]), "y_m": float(py[a]),
+                                    "depth_m": float(over[a:b].max())})
+        return sorted(out, key=lambda e: e["time_s"])
+
+
+def course(part: int, width: float, *, offset: float = 3.5,
+           offset_definition: str = "same-side") -> Course:
+    """The ISO 3888-``part`` course (1: double lane change, 2: obstacle avoidance) for a vehicle
+    of overall ``width`` (m). Part 1: sections 15 / 30 / 25 / 25 / 15 m, lane widths 1.1 w +
+    0.25, 1.2 w + 0.25, 1.3 w + 0.25 m, lane 3 offset by ``offset`` (m) as
+    ``offset_definition`` says (:data:`OFFSET_DEFINITIONS`), lane 5's right line in line with
+    lane 1's. Part 2: sections 12 / 13.5 / 11 / 12.5 / 12 m, widths 1.1 w + 0.25, w + 1,
+    max(1.3 w + 0.25, 3) m, a 1 m gap between lane 1's left line and lane 3's right line,
+    lane 5's right line in line with lane 1's."""
+    width = Bound(0.5, 3.0, "m").check("width", width, "iso3888 course")
+    if part not in (1, 2):
+        raise InputError(f"iso3888 course: part must be 1 or 2, got {part!r}")
+    w1 = 1.1 * width + 0.25
+    if part == 1:
+        offset = Bound(0, 10, "m").check("offset", offset, "iso3888 course")
+        if offset_definition not in OFFSET_DEFINITIONS:
+            raise InputError(f"iso3888 course: offset_definition must be one of "
+                             f"{', '.join(OFFSET_DEFINITIONS)}, got {offset_definition!r}")
+        w3, w5 = 1.2 * width + 0.25, 1.3 * width + 0.25
+        r3 = -w1 / 2 + offset if offset_definition == "same-side" else offset
+        lens, defn = (15.0, 30.0, 25.0, 25.0, 15.0), (f"3.5 m offset {offset_definition}: "
+                                                     f"lane 3's right line at {r3:.3f} m")
+        name = "ISO 3888-1 double lane change"
+    else:
+        w3, w5 = width + 1.0, max(1.3 * width + 0.25, 3.0)
+        r3 = w1 / 2 + 1.0
+        lens, defn = (12.0, 13.5, 11.0, 12.5, 12.0), "1 m gap between lanes 1 and 3"
+        name = "ISO 3888-2 obstacle avoidance"
+    e0, e1, e2, e3, e4, e5 = (float(e) for e in np.concatenate([[0.0], np.cumsum(lens)]))
+    secs = (Section("1", e0, e1, -w1 / 2, w1 / 2),
+            Section("3", e2, e3, r3, r3 + w3),
+            Section("5", e4, e5, -w1 / 2, -w1 / 2 + w5))
+    return Course(name, width, secs, defn)
+
+
+def default_driver(path: Path, part: int) -> PreviewDriver:
+    """The procedure's driver: MacAdam optimal preview (0.6 s, 10 points, no lag: a steering
+    robot); the speed held at the start's, released at the entry of section 1 for part 2
+    (coasting), held throughout for part 1. The result depends on the driver as much as on the
+    car (docs/procedures.md has the sensitivity)."""
+    release = APPROACH if part == 2 else None
+    return PreviewDriver(path=path, preview=0.6, points=10, lag=0.0,
+                         speed=SpeedControl(release_station=release))
+
+
+def _runs(car, crs, part, speeds_kph, control, tire, driver):
+    path = crs.path()
+    drv = driver(path, part) if callable(driver) else driver
+    ctrl = [drv] + ([] if control in (None, "none") else
+                    (list(control) if isinstance(control, (list, tuple)) else [control]))
+    duration = (APPROACH + crs.length + RUN_OUT) / (min(speeds_kph) / 3.6)
+    man = M.straight(speed_kph=min(speeds_kph), duration=duration)
+    res = simulate(car, man, control=ctrl, tire=tire, dt=DT,
+                   initial=[{"speed": v / 3.6} for v in speeds_kph])
+    rows = []
+    for v, r in zip(speeds_kph, res, strict=True):
+        strikes = crs.strikes(r, car)
+        entry = int(np.searchsorted(r["x"], APPROACH))
+        done = r["x"][-1] >= APPROACH + crs.length
+        rows.append({"speed_kph": float(v), "pass": bool(not strikes and not r.events and done),
+                     "entry_speed_kph": float(r["u"][min(entry, r.time.size - 1)] * 3.6),
+                     "cone_strikes": strikes, "events": [str(e) for e in r.events],
+                     "max_abs_ay_mps2": float(np.abs(r["ay"]).max()),
+                     "max_abs_swa_deg": float(np.degrees(np.abs(r["steer"]).max())
+                                              * car.steering_ratio)})
+    return rows, res, drv
+
+
+def highest_speed(car: Vehicle, part: int, *, control=None, tire: str = "combined",
+                  speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver=default_driver,
+                  course_kw=None):
+    """The highest entry speed (km/h) passed without a cone strike or an event: a grid of 10
+    km/h steps over ``speeds_kph`` run as one batch, then k-section (8 speeds per batch) between
+    the last pass below the first failure and that failure, to ``resolution_kph``. Returns
+    (speed or None when the lowest speed fails, every row, the course, the runs)."""
+    lo, hi = (Bound(10, 250, "km/h").check(f"speeds_kph[{i}]", v, "iso3888")
+              for i, v in enumerate(speeds_kph))
+    if not lo < hi:
+        raise InputError(f"iso3888: speeds_kph = {speeds_kph!r} must be increasing")
+    resolution_kph = Bound(0.01, 10, "km/h").check("resolution_kph", resolution_kph, "iso3888")
+    crs = course(part, car.width, **(course_kw or {}))
+    grid = list(np.arange(lo, hi + 1e-9, 10.0))
+    rows, runs = [], []
+    step = 10.0
+    while True:
+        new, res, drv = _runs(car, crs, part, grid, control, tire, driver)
+        rows += new
+        runs += list(zip(grid, res, strict=True))
+        by = sorted(rows, key=lambda r: r["speed_kph"])
+        first_fail = next((r["speed_kph"] for r in by if not r["pass"]
+                           and any(p["pass"] for p in by if p["speed_kph"] < r["speed_kph"])),
+                          None)
+        passes = [r["speed_kph"] for r in by if r["pass"]
+                  and (first_fail is None or r["speed_kph"] < first_fail)]
+        if not passes or first_fail is None or step <= resolution_kph:
+            break
+        best = max(passes)
+        step = (first_fail - best) / 9.0
+        grid = list(best + step * np.arange(1, 9))
+    best = max(passes) if passes else None
+    return best, by, crs, runs, drv
+
+
+def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined",
+            speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver=default_driver,
+            offset_definition: str = "same-side") -> dict:
+    """ISO 3888-``part`` on ``car`` with ``control``: the highest entry speed passed (the
+    standard's result) and every run with its cone strikes. ``pass`` is True when some speed
+    in the range passed. ``driver``: a driver object, or a function (path, part) -> driver."""
+    if not isinstance(car, Vehicle):
+        raise InputError(f"iso3888(): car must be a fullcar Vehicle, got {type(car).__name__}")
+    kw = {"offset_definition": offset_definition} if part == 1 else {}
+    best, rows, crs, runs, drv = highest_speed(car, part, control=control, tire=tire,
+                                               speeds_kph=speeds_kph,
+                                               resolution_kph=resolution_kph, driver=driver,
+                                               course_kw=kw)
+    keep = {}
+    for v, r in runs:
+        keep[round(float(v), 3)] = r
+    records = []
+    for v in sorted(keep):
+        row = next(x for x in rows if round(x["speed_kph"], 3) == v)
+        r = keep[v]
+        records.append(RunRecord(f"iso3888_{part}_{v:.2f}kph", r,
+                                 np.degrees(r["steer"]) * car.steering_ratio, row))
+    lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
+              "y_left_m": s.y_left} for s in crs.sections]
+    return {"procedure": f"iso3888-{part}", "pass": best is not None,
+            "highest_speed_kph": best, "course": crs.name, "lanes": lanes,
+            "approach_m": APPROACH,
+            "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "events",
+                                        "max_abs_ay_mps2", "max_abs_swa_deg")}
+                     | {"cone_strikes": len(x["cone_strikes"]),
+                        "first_strike": x["cone_strikes"][0] if x["cone_strikes"] else None}
+                     for x in rows],
+            "choices": {"tire": tire, "control": str(control or "none"),
+                        "driver": drv.describe() + f": preview {getattr(drv, 'preview', '-')} "
+                        f"s, lag {drv.lag:g} s", "course": crs.definition,
+                        "vehicle_width_m": car.width,
+                        "body_corners_m": car.body_corners.tolist(),
+                        "speed": "held by the driver's PI to the entry; "
+                        + ("coasting from the entry (Annex A)" if part == 2 else
+                           "held through the course"),
+                        "search": f"10 km/h grid over {speeds_kph}, then 8 speeds per batch "
+                        f"to {resolution_kph:g} km/h; the highest pass below the first failure",
+                        "strike": "a body corner (roll and pitch neglected) outside a gated "
+                        "section's lines within its x-range"},
+            "_runs": records}
