@@ -52,7 +52,7 @@ def main() -> None:
     print("\n1. one 10 s maneuver (sine steer 2 deg 0.5 Hz, 80 km/h, dt 5 ms, 0.3 s preview, "
           "warm, full log)")
     cases = []
-    for tire in ("linear", "pacejka", "combined"):
+    for tire in ("linear", "pacejka", "combined", "mf:bnp1987_mf61"):
         for ctrl in (None, "esc", "esc-cv", "esc-tv", "amc", "esc+amc"):
             if tire != "combined" and ctrl not in (None, "esc+amc"):
                 continue
@@ -67,10 +67,14 @@ def main() -> None:
         extra = f", {passes} passes" if passes else ""
         line(f"14-DOF, {tire}, control {label}{extra}",
              f"{t * 1e3:8.2f} ms  (real-time x{10 / t:,.0f})")
-    r = fullcar.simulate(car, man, tire="combined", substeps=4)
-    nsteps = (r.time.size - 1) * 4
-    t = best(lambda: fullcar.simulate(car, man, tire="combined", substeps=4, log="metrics"))
-    line("us per RK4 step (combined, no controller, metrics only)", f"{t / nsteps * 1e6:8.2f} us")
+    for tire, label in (("combined", "Pacejka '89 combined"),
+                        ("mf:bnp1987_mf61", "Magic Formula 6.1 (.tir)")):
+        r = fullcar.simulate(car, man, tire=tire, substeps=4)
+        nsteps = (r.time.size - 1) * 4
+        t = best(lambda tire=tire: fullcar.simulate(car, man, tire=tire, substeps=4,
+                                                    log="metrics"))
+        line(f"us per RK4 step ({label}, no controller, metrics only)",
+             f"{t / nsteps * 1e6:8.2f} us")
 
     print("\n2. batch scaling (combined tires, 10 s, metrics only)")
     for label, ctrl in (("ESC", "esc"), ("ESC+AMC deterministic", "esc+amc"),

@@ -80,7 +80,7 @@ def vehicle_files(draw):
     """The neutral preset's TOML with random fields scaled, replaced by anything, dropped, or
     unknown ones added; sometimes cut short or with garbage bytes."""
     fields = NEUTRAL.to_dict()
-    table = {k: v for k, v in fields.items() if k not in ("name", "description")}
+    table = {k: v for k, v in fields.items() if k not in ("name", "description", "tire_file")}
     lines = []
     wild = draw(st.integers(0, 2)) == 0  # a third of the files anything goes, else plausible
     modes = ["keep"] * 6 + (["scale", "scale", "any", "drop"] if wild else ["scale"])
@@ -204,10 +204,11 @@ def test_unmutated_fuzz_file_is_the_preset(tmp_path):
     """The strategy's starting point is a valid file equal to the preset (else the fuzz would
     only ever exercise refusals)."""
     lines = [f"{k} = {_toml_value(v)}" for k, v in NEUTRAL.to_dict().items()
-             if k not in ("name", "description") and v is not None]
+             if k not in ("name", "description", "tire_file") and v is not None]
     p = tmp_path / "car.toml"
     p.write_bytes(_file(lines))
     car = fullcar.load_vehicle(p)
-    assert {k: v for k, v in car.to_dict().items() if k not in ("name", "description")} == {
-        k: v for k, v in NEUTRAL.to_dict().items() if k not in ("name", "description")}
+    skip = ("name", "description", "tire_file")
+    assert {k: v for k, v in car.to_dict().items() if k not in skip} == {
+        k: v for k, v in NEUTRAL.to_dict().items() if k not in skip}
     assert tomllib.loads(p.read_text())["name"] == "fuzz"

@@ -39,6 +39,7 @@ from .sim.runner import max_stable_step  # noqa: E402
 from .sim.runner import simulate  # noqa: E402
 from .tires import TIRE_MODELS  # noqa: E402
 from .tires import LinearTire  # noqa: E402
+from .tires import MagicFormula  # noqa: E402
 from .tires import Pacejka89  # noqa: E402
 
 
@@ -61,6 +62,7 @@ __all__ = [
     "InputError",
     "Limits",
     "LinearTire",
+    "MagicFormula",
     "Pacejka89",
     "ParameterError",
     "SimResult",

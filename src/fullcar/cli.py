@@ -50,6 +50,7 @@ def _cmd_list(args) -> int:
     from .params import PRESETS
     from .sim.integrators import METHODS
     from .tires import TIRE_MODELS
+    from .tires import shipped_tires
 
     print("vehicles:   " + ", ".join(PRESETS) + "  (or a .toml file)")
     print("maneuvers:  " + ", ".join(NAMES) + ", step, ramp, sine, lane-change, straight")
@@ -59,7 +60,8 @@ def _cmd_list(args) -> int:
     print("models:")
     for k, v in MODEL_DOCS.items():
         print(f"  {k:8s} {v}")
-    print("tires:      " + ", ".join(TIRE_MODELS))
+    print("tires:      " + ", ".join(TIRE_MODELS) + ", or a .tir file; shipped .tir files: "
+          + ", ".join(f"mf:{k}" for k in shipped_tires()))
     print("controllers:")
     for k, v in CONTROLLERS.items():
         print(f"  {k:8s} {v}")
@@ -71,7 +73,13 @@ def _cmd_plot(args) -> int:
     from .plotting import tire_figures
 
     out = _prepare_out(args.out, args.force)
-    if args.what == "tires":
+    if args.what == "tires" and args.tire:
+        from .plotting import tire_file_figures
+        from .tires import MagicFormula
+
+        for p in tire_file_figures(out, MagicFormula.from_tir(args.tire), overwrite=args.force):
+            print(f"wrote {p}")
+    elif args.what == "tires":
         for p in tire_figures(out, overwrite=args.force):
             print(f"wrote {p}")
     return 0
@@ -147,13 +155,13 @@ def _cmd_run(args) -> int:
     car = _vehicle(args.vehicle, m.vehicle or "neutral")
     out = _prepare_out(args.out, args.force)
     res = simulate(car, m, model=args.model, tire=args.tire, control=args.control, dt=args.dt)
-    stem = f"{m.name}_{args.model}_{args.tire}_{args.control or 'none'}"
+    stem = f"{m.name}_{args.model}_{res.meta['tire']}_{args.control or 'none'}"
     res.to_csv(out / f"{stem}.csv", overwrite=args.force)
     names = [n for n in ("speed", "yaw_rate", "beta", "ay", "roll", "steer") if n in res]
     if "yaw_rate" not in res:
         names = ["roll", "pitch", "w", "fz_fl"]
     save_signals(res, names, out / f"{stem}.png", title=f"{m.description} - {args.model}, "
-                 f"{args.tire}, control {args.control or 'none'}")
+                 f"{res.meta['tire']}, control {args.control or 'none'}")
     summary = {"vehicle": car.name, "maneuver": m.name, **res.meta, **res.summary()}
     write_text(out / f"{stem}.json", json.dumps(summary, indent=2, default=float))
     print(f"wrote {out / stem}.csv, .png, .json")
@@ -290,6 +298,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("plot", help="draw model figures")
     s.add_argument("what", choices=["tires"])
+    s.add_argument("--tire", help="a .tir property file or a shipped one's name (fullcar list): "
+                   "its curves and combined envelope (default: thesis Figs. 9-10)")
     s.add_argument("--out", required=True, help="output folder")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_plot)
@@ -300,8 +310,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--speed-kph", type=float)
     s.add_argument("--steer-deg", type=float, help="road-wheel steer for generic maneuvers")
     s.add_argument("--model", default="14dof", choices=["14dof", "7dof-h", "7dof-v"])
-    s.add_argument("--tire", default="pacejka", choices=["linear", "linear-fixed", "pacejka",
-                                                          "combined"])
+    s.add_argument("--tire", default=None, metavar="TIRE", help="linear, linear-fixed, pacejka, "
+                   "combined, a .tir file or mf:NAME (default: the vehicle's tire_file, else "
+                   "pacejka)")
     s.add_argument("--control", default=None, help="controller name (fullcar list)")
     s.add_argument("--dt", type=float, default=0.005, help="sample period, s")
     s.add_argument("--duration", type=float, help="override duration, s")
@@ -326,8 +337,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--list", action="store_true", help="list the procedures")
     s.add_argument("--vehicle", help="preset name or .toml file (default: neutral)")
     s.add_argument("--control", default=None, help="none, esc, esc-cv, esc-tv, ...")
-    s.add_argument("--tire", default="combined", choices=["linear", "linear-fixed", "pacejka",
-                                                          "combined"])
+    s.add_argument("--tire", default="combined", metavar="TIRE", help="linear, linear-fixed, "
+                   "pacejka, combined (default), a .tir file or mf:NAME")
     s.add_argument("--speed-kph", type=float, help="test speed where the procedure has one "
                    "to choose (iso4138: default 100, iso7401: 80)")
     s.add_argument("--method", choices=["constant-speed", "constant-radius"],

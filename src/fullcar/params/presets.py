@@ -20,11 +20,12 @@ def _param_fields() -> dict[str, dataclasses.Field]:
     return {f.name: f for f in dataclasses.fields(Vehicle) if "unit" in f.metadata}
 
 
-def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
+def vehicle_from_dict(data: dict, source: str = "<dict>", base: Path | None = None) -> Vehicle:
     """Build a :class:`Vehicle` from a parsed TOML document (``name``, ``description``,
+    ``tire_file`` (a .tir path relative to ``base``, the file's folder, or ``mf:NAME``),
     ``[vehicle]`` table). Unknown, missing, mistyped, non-finite or out-of-range values raise
     :class:`ParameterError` naming ``source`` and the field."""
-    top_allowed = {"name", "description", "vehicle"}
+    top_allowed = {"name", "description", "tire_file", "vehicle"}
     for k in data:
         if k not in top_allowed:
             raise ParameterError(f"{source}: unknown key '{k}'; allowed: {sorted(top_allowed)}")
@@ -47,11 +48,19 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
                 )
             continue
         kwargs[name] = check_value(source, name, table[name], f.metadata)
-    for key in ("name", "description"):
+    for key in ("name", "description", "tire_file"):
         if key in data:
             if not isinstance(data[key], str):
                 raise ParameterError(f"{source}: '{key}' must be a string, got {data[key]!r}")
             kwargs[key] = data[key]
+    if kwargs.get("tire_file") and not kwargs["tire_file"].startswith("mf:"):
+        tf = Path(kwargs["tire_file"])
+        if not tf.is_absolute() and base is not None:
+            tf = base / tf  # relative to the vehicle file
+        if not tf.is_file():
+            raise ParameterError(f"{source}: tire_file = {kwargs['tire_file']!r}: no such file "
+                                 f"({tf})")
+        kwargs["tire_file"] = str(tf.resolve())
     try:
         return Vehicle(**kwargs)
     except ParameterError as e:
@@ -66,7 +75,7 @@ def load_vehicle(path: str | Path) -> Vehicle:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ParameterError(f"{p}: not valid TOML: {e}") from None
-    return vehicle_from_dict(data, source=str(p))
+    return vehicle_from_dict(data, source=str(p), base=p.parent)
 
 
 PRESETS = ("oversteer", "understeer", "neutral")

@@ -42,6 +42,9 @@ class Vehicle:
 
     name: str = "custom"
     description: str = ""
+    tire_file: str = ""
+    """A .tir property file (absolute path, or ``mf:NAME`` for a shipped one) the simulation
+    uses when ``simulate(..., tire=)`` is not given; empty: the Pacejka '89 tire."""
     # --- masses and inertias (Table 4.1) ---
     sprung_mass: float = param(unit="kg", doc="sprung mass", lo=0, lo_open=True, symbol="m")
     unsprung_mass_front: float = param(
@@ -436,6 +439,8 @@ def _toml_str(s: str) -> str:
 def _to_toml_text(v: Vehicle) -> str:
     lines = ["# fullcar vehicle parameters (SI units)", f"name = {_toml_str(v.name)}"]
     lines.append(f"description = {_toml_str(v.description)}")
+    if v.tire_file:
+        lines.append(f"tire_file = {_toml_str(v.tire_file)}")
     lines.append("")
     lines.append("[vehicle]")
     for f in dataclasses.fields(v):

@@ -182,6 +182,64 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
     return paths
 
 
+def tire_file_figures(out_dir, tire, *, loads=None, overwrite: bool = False):
+    """A :class:`fullcar.tires.MagicFormula`'s pure-slip curves (Fx over slip ratio, Fy and Mz
+    over slip angle) at several loads (default 0.5, 1, 1.5 and 2 FNOMIN) and its combined-slip
+    envelope at FNOMIN (Fy against Fx for constant slip angles over the slip ratio, the pure
+    curves' peaks as the ellipse). Returns the written paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    loads = loads or tuple(tire.fnomin * f for f in (0.5, 1.0, 1.5, 2.0))
+    kappa = np.linspace(-0.4, 0.4, 401)
+    alpha = np.radians(np.linspace(-15, 15, 301))
+    stem = tire.info.get("file", tire.name)
+    stem = Path(stem).stem
+    paths = []
+
+    def save(fig, name):
+        p = out / name
+        if p.exists() and not overwrite:
+            raise OutputExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
+        fig.tight_layout()
+        _save(fig, p, 110)
+        paths.append(p)
+
+    for name, x, fn, xlabel, ylabel in (
+            ("fx", kappa, lambda fz: tire.fx_pure(fz, kappa), "slip ratio kappa [-]",
+             "Fx0 [N]"),
+            ("fy", np.degrees(alpha), lambda fz: tire.fy_pure(fz, alpha), "slip angle [deg]",
+             "Fy0 [N]"),
+            ("mz", np.degrees(alpha), lambda fz: tire.mz(fz, 0.0, alpha, combined=False),
+             "slip angle [deg]", "Mz [N m]")):
+        fig = Figure(figsize=(7, 4.5))
+        ax = fig.subplots()
+        for fz in loads:
+            ax.plot(x, fn(fz), label=f"Fz = {fz:,.0f} N")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{stem} ({tire.name}), pure slip, zero camber")
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        save(fig, f"{stem}_{name}.png")
+    fig = Figure(figsize=(6, 6))
+    ax = fig.subplots()
+    fz = tire.fnomin
+    for a_deg in (1, 2, 4, 8, 12):
+        fx, fy = tire.forces(fz, kappa, math.radians(a_deg))
+        ax.plot(fy, fx, label=f"alpha = {a_deg} deg, kappa -0.4..0.4")
+    th = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(tire.peak_y(fz) * np.cos(th), tire.peak_x(fz) * np.sin(th), "k--",
+            label="pure-slip peaks (ellipse)")
+    ax.set_xlabel("lateral force Fy [N]")
+    ax.set_ylabel("longitudinal force Fx [N]")
+    ax.set_title(f"{stem}: combined slip at Fz = {fz:,.0f} N")
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    save(fig, f"{stem}_combined.png")
+    return paths
+
+
 def plot_stability_map(smap, path, *, title: str = ""):
     """Phase portrait of a :class:`fullcar.analysis.StabilityMap`: decimated trajectories in the
     (lateral velocity, yaw rate) plane and the initial points, o stable and x unstable."""

@@ -180,7 +180,7 @@ def _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed) -> 
 
 def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuver], *,
              model: str = "14dof",
-             tire="pacejka", control=None, dt: float = 0.005, initial=None, log="full",
+             tire=None, control=None, dt: float = 0.005, initial=None, log="full",
              method: str = "rk4", substeps: int | None = None, limits: Limits | None = None,
              slip_speed: float = 2.0):
     """Simulate ``vehicle`` through ``maneuver`` (its duration: ``maneuver.with_duration``).
@@ -193,9 +193,12 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
         Inputs over time, duration and initial speed (:mod:`fullcar.maneuvers`); a list makes a
         batch (its maneuvers must share a duration).
     model : "14dof" | "7dof-h" | "7dof-v"
-    tire : "linear" | "pacejka" (pure slip) | "combined" | a :class:`fullcar.Pacejka89`
+    tire : "linear" | "linear-fixed" | "pacejka" (pure slip) | "combined" | a .tir file |
+        "mf:NAME" | a :class:`fullcar.Pacejka89` or :class:`fullcar.MagicFormula`
         A name uses the shipped Pacejka '89 coefficients; an object its own coefficients,
-        friction scale ``mu`` (times the vehicle's friction) and slip model (``combined``).
+        friction scale ``mu`` (times the vehicle's friction) and slip model; a .tir file the
+        Magic Formula 6.1 / 5.2 (docs/tires.md). Default: the vehicle's ``tire_file``, else
+        "pacejka".
     control : None | "none" | controller name | controller object or list (:mod:`fullcar.control`)
     dt : float
         Sample period, s: signals are logged and controllers sampled every ``dt`` (0, 0.05].
@@ -230,6 +233,13 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
     """
     _choice("model", model, MODELS)
     _choice("method", method, METHODS)
+    if tire is None:
+        files = {v.tire_file for v in (vehicle if isinstance(vehicle, (list, tuple))
+                                       else [vehicle]) if isinstance(v, Vehicle)}
+        if len(files) > 1:
+            raise InputError("simulate(): the batch's vehicles name different tire_files; a "
+                             "batch shares one tire (pass tire=)")
+        tire = files.pop() if files and next(iter(files)) else "pacejka"
     tire_name, tcode, tm = resolve_tire(tire)
     dt = DT.check("dt", dt, "simulate()")
     mans = list(maneuver) if isinstance(maneuver, (list, tuple)) else [maneuver]

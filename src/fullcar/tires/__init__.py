@@ -1,12 +1,17 @@
 """Tire models: linear (eqs. 26-27, with or without the load scaling), Pacejka '89 (eqs. 35-42),
-combined slip (eqs. 43-46)."""
+combined slip (eqs. 43-46), Magic Formula 6.1 / 5.2 from .tir property files."""
+
+from pathlib import Path
 
 from ..errors import InputError
 from ..errors import InputTypeError
 from .kernels import TIRE_COMBINED
 from .kernels import TIRE_LINEAR
 from .kernels import TIRE_LINEAR_FIXED
+from .kernels import TIRE_MF
 from .kernels import TIRE_PACEJKA
+from .magic import MagicFormula
+from .magic import shipped_tires
 from .models import LinearTire
 from .models import Pacejka89
 from .models import load_pacejka_coefficients
@@ -26,15 +31,23 @@ TIRE_DOCS = {
 }
 
 
-def resolve_tire(tire) -> tuple[str, int, Pacejka89]:
-    """(name, kernel code, Pacejka89 object) for what ``simulate(..., tire=)`` accepts: a name
-    of :data:`TIRE_MODELS` (the shipped coefficients) or a :class:`Pacejka89` object (its
-    coefficients, friction scale and slip model). The linear tire takes its stiffnesses from the
-    vehicle (``cornering_stiffness_*``, ``longitudinal_stiffness_*``), so it is named."""
+def resolve_tire(tire) -> tuple[str, int, Pacejka89 | MagicFormula]:
+    """(name, kernel code, tire object) for what ``simulate(..., tire=)`` accepts: a name of
+    :data:`TIRE_MODELS` (the shipped coefficients), a :class:`Pacejka89` object (its
+    coefficients, friction scale and slip model), a :class:`MagicFormula` object, or a .tir
+    file (a path, or the stem of a shipped one, ``mf:NAME``). The linear tire takes its
+    stiffnesses from the vehicle (``cornering_stiffness_*``, ``longitudinal_stiffness_*``), so it
+    is named."""
+    if isinstance(tire, Path) or (isinstance(tire, str) and (
+            tire.lower().endswith(".tir") or tire.startswith("mf:"))):
+        tire = MagicFormula.from_tir(str(tire).removeprefix("mf:"))
+    if isinstance(tire, MagicFormula):
+        return tire.name, TIRE_MF, tire
     if isinstance(tire, str):
         if tire not in TIRE_MODELS:
-            raise InputError(f"unknown tire '{tire}'; valid: {', '.join(TIRE_MODELS)} or a "
-                             "Pacejka89 object")
+            raise InputError(f"unknown tire '{tire}'; valid: {', '.join(TIRE_MODELS)}, a .tir "
+                             "file, mf:NAME (shipped: " + ", ".join(shipped_tires())
+                             + "), a Pacejka89 or MagicFormula object")
         return tire, TIRE_MODELS[tire], Pacejka89(combined=tire == "combined")
     if isinstance(tire, Pacejka89):
         return tire.name, tire.kernel_code, tire
@@ -45,5 +58,5 @@ def resolve_tire(tire) -> tuple[str, int, Pacejka89]:
                     f"got {type(tire).__name__}")
 
 
-__all__ = ["TIRE_DOCS", "TIRE_MODELS", "LinearTire", "Pacejka89", "load_pacejka_coefficients",
-           "resolve_tire"]
+__all__ = ["TIRE_DOCS", "TIRE_MF", "TIRE_MODELS", "LinearTire", "MagicFormula", "Pacejka89",
+           "load_pacejka_coefficients", "resolve_tire", "shipped_tires"]

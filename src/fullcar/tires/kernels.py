@@ -39,6 +39,7 @@ from ..layouts.tire import PY_A10
 from ..layouts.tire import PY_A11
 from ..layouts.tire import PY_A12
 from ..layouts.tire import PY_C
+from .mf_kernels import mf_forces_slope
 
 PERCENT = 100.0  # slip ratio -> percent
 DEG = 180.0 / math.pi  # rad -> deg
@@ -48,6 +49,7 @@ TIRE_LINEAR = 0  # eqs. (26)-(27): stiffness scaled by F_z / F_z,static
 TIRE_PACEJKA = 1
 TIRE_COMBINED = 2
 TIRE_LINEAR_FIXED = 3  # stiffness independent of the load (zero force in the air)
+TIRE_MF = 4  # Magic Formula 6.1 / 5.2 from a property file, combined slip (mf_kernels)
 
 
 @njit(cache=True, inline="always")
@@ -209,7 +211,8 @@ def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want
     by the exponential wheel-spin integration).
 
     ``slips`` = (kappa, alpha, phix, phiy): the slip ratio (eq. 28) and slip angle (eq. 29, rad)
-    feed the linear and pure-slip models, the combined-slip inputs phix, phiy (eq. 45) the
+    feed the linear, pure-slip and Magic Formula models (``TIRE_MF``: its own combined slip,
+    ``tc`` then the MF coefficient vector), the combined-slip inputs phix, phiy (eq. 45) the
     combined model. fz, fz_static in N; mu the friction scale; camber in rad; c_t (N) and c_a
     (N/rad) the linear tire's stiffnesses; tc the coefficient vector (layout ``PX_*``, ``PY_*``).
     """
@@ -223,4 +226,6 @@ def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want
     if code == TIRE_PACEJKA:
         fx, dfx = pacejka_fx_slope(fz, kappa, mu, tc, want)
         return fx, pacejka_fy(fz, alpha, mu, camber, tc), dfx
+    if code == TIRE_MF:
+        return mf_forces_slope(fz, kappa, alpha, mu, camber, tc, want)
     return pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want)
