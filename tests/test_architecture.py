@@ -23,7 +23,7 @@ LAYERS = [
     ("sim",),
     ("analysis", "procedures"),
     ("plotting",),
-    ("report",),
+    ("report", "fmu"),
     ("cli",),
     ("fullcar",),
 ]

@@ -52,6 +52,14 @@ def _plot_result(res, names=None, *, ax=None):
 
 _results.set_plotter(_plot_result)
 
+def export_fmu(vehicle="neutral", out="fullcar.fmu", **kwargs):
+    """Export ``vehicle`` as an FMI 2.0 co-simulation FMU (:func:`fullcar.fmu.export_fmu`;
+    needs the ``fullcar[fmu]`` extra)."""
+    from .fmu import export_fmu as _export
+
+    return _export(vehicle, out, **kwargs)
+
+
 __all__ = [
     "MODELS",
     "TIRE_MODELS",
@@ -70,6 +78,7 @@ __all__ = [
     "__version__",
     "analysis",
     "control",
+    "export_fmu",
     "load_vehicle",
     "maneuvers",
     "max_stable_step",

@@ -235,6 +235,16 @@ def _cmd_stability(args) -> int:
     return 0
 
 
+def _cmd_fmu(args) -> int:
+    from .fmu import export_fmu
+
+    car = _vehicle(args.vehicle, "neutral")
+    p = export_fmu(car, args.out, tire=args.tire, control=args.control,
+                   speed_kph=args.speed_kph, overwrite=args.force)
+    print(f"wrote {p} (FMI 2.0 co-simulation; the host needs Python with fullcar installed)")
+    return 0
+
+
 def _cmd_test(args) -> int:
     """Exit code 0 pass, 1 fail (2: a refused input, from main)."""
     from .procedures import PROCEDURES
@@ -348,6 +358,17 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.set_defaults(func=_cmd_test)
+
+    s = sub.add_parser("fmu", help="export the vehicle as an FMI 2.0 co-simulation FMU")
+    s.add_argument("--vehicle", help="preset name or .toml file (default: neutral)")
+    s.add_argument("--tire", default=None, help="tire name, .tir file or mf:NAME (default: the "
+                   "vehicle's)")
+    s.add_argument("--control", default=None, help="controller inside the FMU (esc, esc-tv, "
+                   "amc, ...; switched by its controller_on parameter)")
+    s.add_argument("--speed-kph", type=float, default=72.0, help="initial speed (a parameter)")
+    s.add_argument("--out", required=True, help="the .fmu file to write")
+    s.add_argument("--force", action="store_true", help="overwrite --out")
+    s.set_defaults(func=_cmd_fmu)
 
     s = sub.add_parser("stability-map", help="phase-portrait stability test (section 4.5)")
     s.add_argument("--vehicle", help="preset name or .toml file (default: oversteer)")

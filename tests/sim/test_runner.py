@@ -136,8 +136,12 @@ def test_bad_arguments(neutral, kwargs, match):
 
 
 def test_bad_maneuvers():
-    with pytest.raises(M.ManeuverError, match="strictly increasing"):
-        M.from_table([0, 1, 1, 2], [0, 1, 1, 0])
+    with pytest.raises(M.ManeuverError, match="must be increasing"):
+        M.from_table([0, 1, 0.5, 2], [0, 1, 1, 0])
+    for t in ([0, 0, 1, 2], [0, 1, 2, 2], [0, 1, 1, 1, 2]):  # a step at an end, or twice
+        with pytest.raises(M.ManeuverError, match="a time may repeat once"):
+            M.from_table(t, np.zeros(len(t)))
+    assert M.from_table([0, 1, 1, 2], [0, 0, 1, 1]).time.size == 4  # a step
     with pytest.raises(M.ManeuverError, match="NaN"):
         M.from_table([0, 1, 2], [0, np.nan, 0])
     with pytest.raises(M.ManeuverError, match="speed_kph = -10"):
@@ -164,7 +168,7 @@ def test_csv_maneuver(tmp_path, neutral):
     with pytest.raises(M.ManeuverError, match="unknown columns"):
         M.from_csv(bad)
     bad.write_text("time_s,steer_deg\n0,0\n0,1\n")
-    with pytest.raises(M.ManeuverError, match="strictly increasing"):
+    with pytest.raises(M.ManeuverError, match="must be increasing"):
         M.from_csv(bad)
 
 

@@ -1,10 +1,10 @@
 """Maneuvers as data: a time table of inputs plus initial conditions.
 
-A :class:`Maneuver` holds a strictly increasing time vector (s) and a table of inputs with the
-columns of :data:`fullcar.layouts.plant.INPUTS` (SI: steer in rad, torques in N m, road
-heights in m, friction multipliers, disturbance moments in N m). The runner interpolates the
-table linearly at every integration stage. Factories take edge units in their argument names
-(``speed_kph``, ``steer_deg``).
+A :class:`Maneuver` holds an increasing time vector (s; a time given twice is a step) and a
+table of inputs with the columns of :data:`fullcar.layouts.plant.INPUTS` (SI: steer in rad,
+torques in N m, road heights in m, friction multipliers, disturbance moments in N m). The
+runner interpolates the table linearly at every integration stage. Factories take edge units
+in their argument names (``speed_kph``, ``steer_deg``).
 """
 
 from __future__ import annotations
@@ -182,10 +182,15 @@ def _check_time(name, t):
     if not np.all(np.isfinite(t)):
         raise ManeuverError(f"{name}: contains NaN or infinite values")
     d = np.diff(t)
-    if (d <= 0).any():
-        i = int(np.argmax(d <= 0))
+    # a time given twice is a step in the inputs (the value after it applies from that time);
+    # not in the first or last interval, and not three times
+    bad = (d < 0) | ((d == 0) & ((np.arange(d.size) == 0) | (np.arange(d.size) == d.size - 1)))
+    bad[1:] |= (d[1:] == 0) & (d[:-1] == 0)
+    if bad.any():
+        i = int(np.argmax(bad))
         raise ManeuverError(
-            f"{name}: must be strictly increasing; t[{i}] = {t[i]:g} s, t[{i + 1}] = {t[i + 1]:g} s"
+            f"{name}: must be increasing (a time may repeat once, inside the table, for a "
+            f"step); t[{i}] = {t[i]:g} s, t[{i + 1}] = {t[i + 1]:g} s"
         )
 
 

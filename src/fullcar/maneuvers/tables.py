@@ -36,10 +36,11 @@ from .core import _speed
 def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
                speed_kph: float = 60.0, duration: float | None = None,
                name: str = "table") -> Maneuver:
-    """Maneuver from arrays: ``time_s`` (n,) strictly increasing, s; ``steer_deg`` (n,)
-    road-wheel steer, deg; ``torque_nm`` (drive +, brake -), ``road_m`` (road height) and ``mu``
-    (friction multiplier) of shape (n, 4) in fl, fr, rl, rr order; initial ``speed_kph``
-    (km/h); ``duration`` (s, default the last time); ``name``."""
+    """Maneuver from arrays: ``time_s`` (n,) increasing, s (a time given twice, inside, is a
+    step); ``steer_deg`` (n,) road-wheel steer, deg; ``torque_nm`` (drive +, brake -),
+    ``road_m`` (road height) and ``mu`` (friction multiplier) of shape (n, 4) in fl, fr, rl,
+    rr order; initial ``speed_kph`` (km/h); ``duration`` (s, default the last time);
+    ``name``."""
     text_arg("name", name, "from_table()")
     t = _floats("time_s", time_s)
     if t.ndim != 1 or t.size < 2:

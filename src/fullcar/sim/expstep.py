@@ -45,6 +45,7 @@ from ..models.dispatch import rhs
 from ..models.dispatch import spin_modes
 from ..params.packed import P_VLOW
 from .inputs import stage_inputs
+from .inputs import stage_inputs_left
 
 Work = namedtuple("Work", ["xt", "k", "aux", "s", "ew", "hint"])
 """Scratch of the loop: a stage state xt (nx,), the stage derivatives k (4, nx), the auxiliary
@@ -187,7 +188,10 @@ def exp_rk4_step(model, tire, x, ts, h, man, cout, p, tc, lin, wk):
             ew[i, EW_SG0] = _sigma(x, i, ew, idx)
     for j in range(3):
         if j == 0 or _STAGE_C[j] != _STAGE_C[j - 1]:
-            hint[0] = stage_inputs(ts + _STAGE_C[j] * h, tt, tab, hint[0], cout, s)
+            if j == 2:  # the last stage, at the step's end: left limits of the inputs
+                hint[0] = stage_inputs_left(ts + h, tt, tab, hint[0], cout, s)
+            else:
+                hint[0] = stage_inputs(ts + _STAGE_C[j] * h, tt, tab, hint[0], cout, s)
         kj = k[j]
         for c in range(nx):
             xt[c] = x[c] + _STAGE_A[j] * h * kj[c]

@@ -37,18 +37,22 @@ from .record import validity
 
 
 @njit(cache=True)
-def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
-    """Integrate one run; cfg (N_RC,) int64: model, tire, controller codes, sub-steps per sample
-    (0: :func:`~.expstep.auto_substeps`), samples nout, log decimation dec (``RC_*``);
-    settings (N_SET,): sample period dt and the validity limits (``SET_*``).
+def new_memory(nx):
+    """The loop's memory that persists from sample to sample: (integrator scratch
+    :data:`~.expstep.Work`, controller memory cs (N_CSTATE,), held controller outputs cout
+    (N_COUT,), signal row (N_SIG,), static suspension deflections ref (4,), int64 [lift-off
+    counter, 1 once stopped])."""
+    return (make_work(nx), np.zeros(N_CSTATE), np.zeros(N_COUT), np.empty(N_SIG),
+            np.zeros(N_CORNERS), np.zeros(2, np.int64))
 
-    x0 (nx,) initial state, p (N_PARAM,) packed vehicle, tc tire coefficients, lin the packed
-    linear model (7-DOF vertical plant), tt (nk,) and tab (nk, N_INPUT) the maneuver, cp the
-    packed controller parameters. Every ``dec``-th sample is logged into out (nrec, N_SIG) and
-    xout (nrec, nx) (``dec`` = 0: nothing, metrics only); rec (N_RECORD,) receives the stopping
-    event and the metrics of every sample. Rows after an event stay NaN. Controller commands are
-    computed at each sample and held; the maneuver is interpolated at every stage.
-    """
+
+@njit(cache=True)
+def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
+    """Samples k0 .. k1 - 1 of a run: at each, the stage inputs, the controllers, the record
+    (every ``dec``-th row into out / xout, the metrics into rec) and the validity checks; then
+    the state x (in place) is integrated to the next sample (not after the run's last sample,
+    ``nout`` - 1). ``data`` = (p, tc, lin, cp), ``man`` = (tt, tab), ``mem`` from
+    :func:`new_memory`. Returns False once an event stopped the run (recorded in rec)."""
     model = cfg[RC_MODEL]
     tire = cfg[RC_TIRE]
     ctrl = cfg[RC_CTRL]
@@ -56,31 +60,24 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
     nout = cfg[RC_NOUT]
     dec = cfg[RC_DEC]
     dt = settings[SET_DT]
-    man = (tt, tab)
-    nx = x0.size
-    x = x0.copy()
-    wk = make_work(nx)
-    k1 = wk.k[0]
+    p, tc, lin, cp = data
+    tt, tab = man
+    wk, cs, cout, row, ref, ist = mem
+    k1_ = wk.k[0]
     aux = wk.aux
     s = wk.s
     hint = wk.hint
-    cs = np.zeros(N_CSTATE)
-    cout = np.zeros(N_COUT)
-    row = np.empty(N_SIG)
-    ref = np.zeros(N_CORNERS)
-    lift = 0
-    init_record(rec, nout)
-    out[:] = np.nan
-    for k in range(nout):
+    lift = ist[0]
+    for k in range(k0, k1):
         t = k * dt
         hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
-        rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
+        rhs(model, x, s, p, tire, tc, lin, k1_, aux, False, True)
         if ctrl != 0:
-            fill_row(model, t, x, k1, aux, cout, p, row)
+            fill_row(model, t, x, k1_, aux, cout, p, row)
             control_step(ctrl, k, dt, row, s, cp, cs, cout)
             hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
-            rhs(model, x, s, p, tire, tc, lin, k1, aux, True, True)
-        fill_row(model, t, x, k1, aux, cout, p, row)
+            rhs(model, x, s, p, tire, tc, lin, k1_, aux, True, True)
+        fill_row(model, t, x, k1_, aux, cout, p, row)
         if dec > 0 and k % dec == 0:
             out[k // dec] = row
             xout[k // dec] = x
@@ -91,7 +88,9 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
         kind, value, lift = validity(model, x, row, ref, p, settings, lift, dt)
         if kind != EV_NONE:
             stop(rec, kind, t, value, k)
-            return
+            ist[0] = lift
+            ist[1] = 1
+            return False
         if k == nout - 1:
             break
         ns = nsub if nsub > 0 else auto_substeps(dt, x, model, p, settings)
@@ -100,8 +99,45 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
             ts = t + jsub * h
             if jsub > 0:
                 hint[0] = stage_inputs(ts, tt, tab, hint[0], cout, s)
-                rhs(model, x, s, p, tire, tc, lin, k1, aux, False, True)
+                rhs(model, x, s, p, tire, tc, lin, k1_, aux, False, True)
             exp_rk4_step(model, tire, x, ts, h, man, cout, p, tc, lin, wk)
+    ist[0] = lift
+    return True
+
+
+@njit(cache=True)
+def peek_row(cfg, t, x, data, man, mem):
+    """The signal row at time t (s) of state x with the held controller outputs, without
+    advancing anything (the outputs a co-simulation reports between steps); in mem's row."""
+    model = cfg[RC_MODEL]
+    p, tc, lin, cp = data
+    tt, tab = man
+    wk, cs, cout, row, ref, ist = mem
+    stage_inputs(t, tt, tab, 0, cout, wk.s)
+    rhs(model, x, wk.s, p, cfg[RC_TIRE], tc, lin, wk.k[0], wk.aux, False, True)
+    fill_row(model, t, x, wk.k[0], wk.aux, cout, p, row)
+    return row
+
+
+@njit(cache=True)
+def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
+    """Integrate one run; cfg (N_RC,) int64: model, tire, controller codes, sub-steps per sample
+    (0: :func:`~.expstep.auto_substeps`), samples nout, log decimation dec (``RC_*``);
+    settings (N_SET,): sample period dt and the validity limits (``SET_*``).
+
+    x0 (nx,) initial state, p (N_PARAM,) packed vehicle, tc tire coefficients, lin the packed
+    linear model (7-DOF vertical plant), tt (nk,) and tab (nk, N_INPUT) the maneuver, cp the
+    packed controller parameters. Every ``dec``-th sample is logged into out (nrec, N_SIG) and
+    xout (nrec, nx) (``dec`` = 0: nothing, metrics only); rec (N_RECORD,) receives the stopping
+    event and the metrics of every sample. Rows after an event stay NaN. Controller commands are
+    computed at each sample and held; the maneuver is interpolated at every stage
+    (:func:`advance` over all samples).
+    """
+    x = x0.copy()
+    init_record(rec, cfg[RC_NOUT])
+    out[:] = np.nan
+    advance(0, cfg[RC_NOUT], cfg, settings, x, (p, tc, lin, cp), (tt, tab),
+            new_memory(x0.size), out, xout, rec)
 
 
 @njit(cache=True, parallel=True)

@@ -1,0 +1,163 @@
+"""Step-by-step simulation for co-simulation (the FMU, docs/fmu.md): the same compiled loop as
+:func:`fullcar.simulate` (:func:`~.loop.advance`), resumed from sample to sample with inputs
+held over each step (a zero-order hold). With the same piecewise-constant inputs given to
+``simulate`` as a table with steps (a time repeated) it reproduces ``simulate`` bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..control import AMC
+from ..control import resolve_control
+from ..errors import Bound
+from ..errors import InputError
+from ..layouts import run as LR
+from ..layouts.plant import IN_MU
+from ..layouts.plant import IN_ROAD
+from ..layouts.plant import IN_STEER
+from ..layouts.plant import IN_TORQUE
+from ..layouts.plant import N_CORNERS
+from ..layouts.plant import N_INPUT
+from ..layouts.signals import INDEX
+from ..layouts.signals import N_SIG
+from ..maneuvers import straight
+from ..models.dispatch import MODELS
+from ..params import Vehicle
+from ..params.packed import P_FRICTION
+from ..params.packed import pack_vehicle
+from ..tires import resolve_tire
+from .checks import NX
+from .checks import Limits
+from .loop import advance
+from .loop import new_memory
+from .loop import peek_row
+from .record import init_record
+from .runner import _initial_states
+from .runner import _settings
+
+FOREVER = 2**62
+"""Sample count of an open-ended run (a co-simulation ends when its host stops)."""
+
+
+def _controller(control, vehicle):
+    """The controllers of a name for a stepped run: the AMC's deterministic preview needs the
+    whole maneuver in advance, so an AMC named here previews by the rate of change instead."""
+    if control in (None, "none"):
+        return None
+    if isinstance(control, str) and "amc" in control:
+        parts = [p for p in control.split("+") if "amc" not in p]
+        amc = AMC.thesis(vehicle) if "amc-thesis" in control else AMC(vehicle, preview="rate")
+        if amc.preview == "deterministic":
+            amc = AMC(vehicle, preview="rate")
+        return [*parts, amc]
+    return control
+
+
+class Stepper:
+    """A run advanced step by step: ``Stepper(vehicle, tire=, control=, model=, dt=,
+    speed=)``, then ``set_inputs(...)`` and ``step(n)`` (n samples of ``dt``) as often as
+    wanted; ``signals()`` is the signal row at the current time (named by
+    :data:`fullcar.layouts.signals.INDEX`). Inputs: road-wheel steer (rad), wheel torques
+    (N m, fl fr rl rr), road height (m) and friction multipliers per corner. An event (NaN,
+    rollover, ...) stops the run: ``step`` then raises with its description."""
+
+    def __init__(self, vehicle: Vehicle, *, tire=None, control=None, model: str = "14dof",
+                 dt: float = 0.005, speed: float = 20.0, limits: Limits | None = None,
+                 slip_speed: float = 2.0):
+        if not isinstance(vehicle, Vehicle):
+            raise InputError(f"Stepper: vehicle must be a fullcar Vehicle, got "
+                             f"{type(vehicle).__name__}")
+        if model not in MODELS:
+            raise InputError(f"Stepper: model must be one of {', '.join(MODELS)}, got {model!r}")
+        self.dt = Bound(0, 0.05, "s", lo_open=True).check("dt", dt, "Stepper")
+        speed = Bound(0, 100, "m/s").check("speed", speed, "Stepper")
+        tire = (vehicle.tire_file or "pacejka") if tire is None else tire
+        name, code, tm = resolve_tire(tire)
+        self.vehicle, self.model = vehicle, model
+        limits = limits or Limits()
+        packed = pack_vehicle(vehicle, slip_speed)
+        packed[P_FRICTION] *= tm.mu
+        man = straight(speed_kph=speed * 3.6, duration=1.0)
+        (x0,), _ = _initial_states(model, packed[None], code, tm.coefficients, [man], [{}])
+        self._settings = _settings([vehicle], model, code, tm, limits, self.dt)
+        ctrl, cp, meta, _ = resolve_control(_controller(control, vehicle), [vehicle],
+                                            model=model, dt=self.dt, tire=(name, code, tm))
+        self.meta = {"vehicle": vehicle.name, "tire": name, "control": meta, "model": model}
+        self._cfg = LR.RUN_CONFIG.pack({"model": MODELS[model], "tire": code, "ctrl": ctrl,
+                                        "nsub": 0, "nout": FOREVER, "dec": 0}).astype(np.int64)
+        (params,) = cp
+        self._data = (packed, tm.coefficients, np.zeros((1, 1)), params)
+        if model == "7dof-v":
+            from ..models.vertical7 import pack_linear
+
+            self._data = (packed, tm.coefficients, pack_linear(vehicle), params)
+        self.x = x0.copy()
+        self._mem = new_memory(self.x.size)
+        self._rec = np.empty(LR.N_RECORD)
+        init_record(self._rec, FOREVER)
+        self.k = 0
+        self._row = np.full(N_INPUT, 0.0)
+        self._row[IN_MU : IN_MU + N_CORNERS] = 1.0
+        self._road0 = np.zeros(N_CORNERS)  # road height at the start of the step
+        self.event = ""
+
+    @property
+    def time(self) -> float:
+        """Current time, s (samples taken times dt)."""
+        return self.k * self.dt
+
+    def set_inputs(self, *, steer=None, torque=None, road=None, mu=None) -> None:
+        """Hold these inputs from now on: road-wheel steer (rad), torque (4,) N m, friction
+        multipliers (4,); road height (4,) m reached at the end of the next step (the road is
+        ramped to it over the step); None keeps the current value."""
+        for value, col, width in ((steer, IN_STEER, 1), (torque, IN_TORQUE, N_CORNERS),
+                                  (road, IN_ROAD, N_CORNERS), (mu, IN_MU, N_CORNERS)):
+            if value is not None:
+                v = np.broadcast_to(np.asarray(value, dtype=float), (width,))
+                if not np.all(np.isfinite(v)):
+                    raise InputError(f"Stepper: input {v!r} must be finite")
+                self._row[col : col + width] = v
+
+    def _table(self, n: int):
+        """The step's two-row table: inputs held, the road ramped from its height at the start
+        to the one set for the end."""
+        t0 = self.time
+        first = self._row.copy()
+        first[IN_ROAD : IN_ROAD + N_CORNERS] = self._road0
+        return (np.array([t0, t0 + max(n, 1) * self.dt]), np.vstack([first, self._row]))
+
+    def step(self, n: int) -> None:
+        """Advance n >= 1 samples with the held inputs."""
+        if self.event:
+            raise InputError(f"Stepper: the run stopped at {self.event}")
+        out = np.empty((1, N_SIG))  # nothing logged (dec = 0): signals() gives the rows
+        xout = np.empty((1, self.x.size))
+        ok = advance(self.k, self.k + n, self._cfg, self._settings, self.x, self._data,
+                     self._table(n), self._mem, out, xout, self._rec)
+        if not ok:
+            self.k = int(self._rec[LR.E_NVALID]) - 1
+            self.event = (f"t = {self._rec[LR.E_TIME]:.4g} s: "
+                          f"{LR.EVENT_KINDS[int(self._rec[LR.E_KIND])]}")
+            raise InputError(f"Stepper: the run stopped at {self.event}")
+        self.k += n
+        self._road0 = self._row[IN_ROAD : IN_ROAD + N_CORNERS].copy()
+
+    def signals(self) -> np.ndarray:
+        """The signal row (N_SIG,) at the current time with the held inputs (a copy)."""
+        tt, _ = self._table(1)
+        held = self._row.copy()
+        held[IN_ROAD : IN_ROAD + N_CORNERS] = self._road0  # now, the road is where it was
+        rows = np.vstack([held, held])
+        return peek_row(self._cfg, self.time, self.x, self._data, (tt, rows), self._mem).copy()
+
+    def signal(self, name: str) -> float:
+        """One signal at the current time, by name (``yaw_rate``, ``fz_fl``, ...)."""
+        return float(self.signals()[INDEX[name]])
+
+    def state(self) -> np.ndarray:
+        """The state vector (a copy), layout of the model (``NX``)."""
+        return self.x.copy()
+
+    def __repr__(self) -> str:
+        return (f"Stepper({self.meta['vehicle']}, {self.model}, t = {self.time:g} s, "
+                f"{NX[self.model]} states)")

@@ -1,0 +1,56 @@
+"""Step-by-step simulation (fullcar.sim.stepper, the FMU's engine): bit for bit the same as
+fullcar.simulate given the same piecewise-constant inputs as a table with steps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar import maneuvers as M
+from fullcar.errors import InputError
+from fullcar.layouts.signals import INDEX
+from fullcar.sim.stepper import Stepper
+
+
+@pytest.mark.parametrize("control", [None, "esc"])
+def test_stepper_equals_simulate_with_steps_in_the_table(control):
+    """Steer 2 deg and brake 300 N m on all wheels at 1 s, 72 km/h: every state at every
+    sample is identical; the signal rows too, except at the step itself where a stepped run
+    reports the left limit (the input of the step just taken) and simulate the right one."""
+    car = fullcar.vehicle("oversteer")
+    tq = np.array([[0.0] * 4, [0.0] * 4, [-300.0] * 4, [-300.0] * 4])
+    man = M.from_table([0, 1.0, 1.0, 3.0], [0, 0, 2.0, 2.0], torque_nm=tq, speed_kph=72)
+    r = fullcar.simulate(car, man, tire="combined", control=control)
+    st = Stepper(car, tire="combined", control=control, speed=20.0)
+    rows, xs = [st.signals()], [st.state()]
+    for k in range(600):
+        if k == 200:
+            st.set_inputs(steer=np.radians(2.0), torque=[-300.0] * 4)
+        st.step(1)
+        rows.append(st.signals())
+        xs.append(st.state())
+    assert np.array_equal(np.array(xs), r.states)
+    ay = np.array(rows)[:, INDEX["ay"]]
+    assert np.array_equal(np.delete(ay, 200), np.delete(r["ay"], 200))
+    assert ay[200] == 0.0 and r["ay"][200] > 3.0  # left vs right limit at the step
+    # several samples per step give the same as one at a time
+    st2 = Stepper(car, tire="combined", control=control, speed=20.0)
+    st2.step(200)
+    st2.set_inputs(steer=np.radians(2.0), torque=[-300.0] * 4)
+    st2.step(400)
+    assert np.array_equal(st2.state(), r.states[-1])
+
+
+def test_stepper_stops_with_an_event_and_refuses_bad_input():
+    car = fullcar.vehicle("oversteer")
+    st = Stepper(car, tire="combined", speed=30.0)
+    st.set_inputs(steer=np.radians(25.0))
+    with pytest.raises(InputError, match="stopped at t = "):
+        st.step(2000)
+    with pytest.raises(InputError, match="stopped"):
+        st.step(1)
+    with pytest.raises(InputError, match="finite"):
+        Stepper(car).set_inputs(torque=[np.nan] * 4)
+    with pytest.raises(InputError, match="dt"):
+        Stepper(car, dt=0.5)
