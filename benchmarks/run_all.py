@@ -156,6 +156,38 @@ def main() -> None:
         line(f"ISO 3888-2 speed search, oversteer, control {ctrl or 'none'}: "
              f"{len(v['runs'])} runs", f"{time.perf_counter() - t0:8.2f} s")
 
+    print("\n4c. sweeps (ESC, 10 s runs, metrics only): local batch engine vs a 2-worker "
+          "LocalCluster; target: the cluster within 15 % on one machine")
+    try:
+        from distributed import Client
+        from distributed import LocalCluster
+    except ImportError:
+        line("dask.distributed not installed", "skipped")
+    else:
+        from fullcar.analysis import sweep
+
+        for n in (1681, 10000):
+            side = int(round(n ** 0.5))
+            grid = {"initial.yaw_rate": list(np.linspace(-0.3, 0.3, side)),
+                    "initial.lateral_velocity": list(np.linspace(-2, 2, n // side))}
+            t0 = time.perf_counter()
+            a = sweep(car, man, grid=grid, control="esc", chunk_size=512, progress=False)
+            t_local = time.perf_counter() - t0
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                              dashboard_address=None) as cl, Client(cl) as c:
+                sweep(car, man.with_duration(1.0), grid={"initial.yaw_rate": [0.0, 0.1]},
+                      control="esc", client=c, progress=False)  # warm the workers
+                t0 = time.perf_counter()
+                b = sweep(car, man, grid=grid, control="esc", chunk_size=512, client=c,
+                          progress=False)
+                t_cl = time.perf_counter() - t0
+            sim = float(a["final_time"].sum())
+            line(f"sweep {len(a):6d} runs, local batch engine",
+                 f"{t_local:8.2f} s  {sim / t_local:10,.0f} vehicle-s/s")
+            line(f"sweep {len(b):6d} runs, LocalCluster 2 workers x 1 thread",
+                 f"{t_cl:8.2f} s  {sim / t_cl:10,.0f} vehicle-s/s  "
+                 f"({(t_cl / t_local - 1) * 100:+.0f} % vs local; same table: {a.equals(b)})")
+
     print("\n5. start-up")
     with tempfile.TemporaryDirectory() as d:
         env = dict(os.environ, NUMBA_CACHE_DIR=d)

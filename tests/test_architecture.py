@@ -14,7 +14,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "fullcar"
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 
 LAYERS = [
-    ("_version", "_cache", "errors", "fileio", "units", "layouts"),
+    ("_version", "_cache", "errors", "fileio", "progress", "units", "layouts"),
     ("params",),
     ("tires",),
     ("models",),
@@ -24,7 +24,7 @@ LAYERS = [
     ("analysis", "procedures"),
     ("plotting",),
     ("report", "fmu"),
-    ("cli",),
+    ("cli", "commands"),
     ("fullcar",),
 ]
 """Bottom to top; a module may import its own layer and the ones below. ``fullcar`` is the

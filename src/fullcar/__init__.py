@@ -22,6 +22,7 @@ _cache.install_recovery()
 from . import analysis  # noqa: E402
 from . import control  # noqa: E402
 from . import maneuvers  # noqa: E402
+from .analysis import sweep  # noqa: E402
 from .errors import FileError  # noqa: E402
 from .errors import FullcarError  # noqa: E402
 from .errors import InputError  # noqa: E402
@@ -83,5 +84,6 @@ __all__ = [
     "maneuvers",
     "max_stable_step",
     "simulate",
+    "sweep",
     "vehicle",
 ]

@@ -9,38 +9,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
+from .commands import CLIError
+from .commands import _cmd_fmu
+from .commands import _cmd_sweep
+from .commands import _cmd_test
+from .commands import _prepare_out
+from .commands import _vehicle
 from .errors import FullcarError
 from .fileio import write_text
-
-
-class CLIError(FullcarError):
-    """A user error: printed without a traceback, exit code 2."""
-
-
-def _prepare_out(out: str, force: bool) -> Path:
-    if not out or not out.strip():
-        raise CLIError("--out must name a folder")
-    p = Path(out)
-    if p.exists() and not p.is_dir():
-        raise CLIError(f"--out '{p}' is a file, not a folder")
-    if p.exists() and any(p.iterdir()) and not force:
-        raise CLIError(f"output folder '{p}' is not empty; pass --force to overwrite its files")
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise CLIError(f"cannot create the output folder '{p}': {e.strerror or e}") from None
-    return p
-
-
-def _vehicle(name: str | None, default: str):
-    """The preset or file ``name`` (the ``default`` preset when the option is not given)."""
-    from .params import vehicle
-
-    if name is not None and not name.strip():
-        raise CLIError("--vehicle must name a preset or a .toml file (got an empty string)")
-    return vehicle(default if name is None else name)
 
 
 def _cmd_list(args) -> int:
@@ -195,9 +172,28 @@ def _cmd_reproduce(args) -> int:
         if bad:
             raise CLIError(f"unknown experiment(s) {', '.join(bad)}; valid: "
                            f"{', '.join(EXPERIMENTS)}")
+    from .progress import progress_bar
+
     out = _prepare_out(args.out, args.force)
-    summary = reproduce(out, only=args.only, quick=args.quick, grid=_grid(args.grid),
-                        log=lambda m: print(m, flush=True))
+    names = list(args.only or EXPERIMENTS)
+    shown = progress_bar(len(names), "reproduce", enabled=False if args.quiet else None,
+                         unit="experiment")
+
+    def log(m):
+        if args.quiet:
+            return
+        if hasattr(shown, "write"):
+            shown.write(m)
+        else:
+            print(m, flush=True)
+        if m.rstrip().endswith(" s)"):  # an experiment's closing line
+            shown.update(1)
+
+    try:
+        summary = reproduce(out, only=args.only, quick=args.quick, grid=_grid(args.grid),
+                            log=log)
+    finally:
+        shown.close()
     print(f"wrote {out / 'index.html'} and {out / 'metrics.json'} in {summary['wall_s']:.1f} s")
     if summary["failed"]:
         print(f"failed experiments: {', '.join(summary['failed'])}", file=sys.stderr)
@@ -215,16 +211,22 @@ def _cmd_stability(args) -> int:
     crit = StabilityCriterion(time_limit=args.time_limit)
     control = None if args.control in (None, "none") else args.control
 
-    def bar(done, total):
-        n = int(30 * done / total)
-        print(f"\r[{'#' * n}{'.' * (30 - n)}] {done}/{total} runs", end="", file=sys.stderr,
-              flush=True)
+    from .progress import progress_bar
 
-    tty = sys.stderr.isatty()  # the bar only on a terminal
-    sm = stability_map(car, control=control, speed_kph=args.speed_kph, grid=_grid(args.grid),
-                       criterion=crit, progress=bar if tty else None, chunk=256)
-    if tty:
-        print(file=sys.stderr)
+    grid = _grid(args.grid)
+    shown = progress_bar(grid[0] * grid[1], "stability map", enabled=False if args.quiet
+                         else None)
+    seen = [0]
+
+    def bar(done, total):
+        shown.update(done - seen[0])
+        seen[0] = done
+
+    try:
+        sm = stability_map(car, control=control, speed_kph=args.speed_kph, grid=grid,
+                           criterion=crit, progress=bar, chunk=256)
+    finally:
+        shown.close()
     stem = f"stability_{(args.control or 'none').replace('+', '_')}"
     plot_stability_map(sm, out / f"{stem}.png")
     summary = {"vehicle": car.name, "control": args.control or "none",
@@ -233,69 +235,6 @@ def _cmd_stability(args) -> int:
     write_text(out / f"{stem}.json", json.dumps(summary, indent=2))
     print(f"stable fraction {sm.stable_fraction:.3f}; wrote {out / stem}.png, .json")
     return 0
-
-
-def _cmd_fmu(args) -> int:
-    from .fmu import export_fmu
-
-    car = _vehicle(args.vehicle, "neutral")
-    p = export_fmu(car, args.out, tire=args.tire, control=args.control,
-                   speed_kph=args.speed_kph, overwrite=args.force)
-    print(f"wrote {p} (FMI 2.0 co-simulation; the host needs Python with fullcar installed)")
-    return 0
-
-
-def _cmd_test(args) -> int:
-    """Exit code 0 pass, 1 fail (2: a refused input, from main)."""
-    from .procedures import PROCEDURES
-
-    if args.list or args.name is None:
-        print("procedures: " + ", ".join(PROCEDURES) + "  (fullcar test NAME --out DIR)")
-        return 0 if args.list else 2
-    if args.name not in PROCEDURES:
-        raise CLIError(f"unknown procedure '{args.name}'; valid: {', '.join(PROCEDURES)}")
-    if args.out is None:
-        raise CLIError("--out is required")
-    from .report.procedure import write_procedure
-
-    out = _prepare_out(args.out, args.force)
-    car = _vehicle(args.vehicle, "neutral")
-    control = None if args.control in (None, "none") else args.control
-    if args.speed_kph is not None and args.name == "fmvss126":
-        raise CLIError("--speed-kph: FMVSS 126 fixes its speed (80 km/h)")
-    if args.speed_kph is not None and args.name.startswith("iso3888"):
-        raise CLIError("--speed-kph: ISO 3888 finds the highest speed it passes")
-    kw = {} if args.speed_kph is None else {"speed_kph": args.speed_kph}
-    if args.method is not None:
-        if args.name != "iso4138":
-            raise CLIError("--method: only iso4138 has methods (constant-speed, "
-                           "constant-radius)")
-        kw["method"] = args.method
-    if args.radius_m is not None:
-        if args.name != "iso4138" or args.method != "constant-radius":
-            raise CLIError("--radius-m: only iso4138 --method constant-radius has a radius")
-        kw["radius"] = args.radius_m
-    verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
-    write_procedure(out, verdict, car.name)
-    if "A_deg" in verdict:
-        what = f"A = {verdict['A_deg']:.1f} deg"
-    elif "highest_speed_kph" in verdict:
-        best = verdict["highest_speed_kph"]
-        what = ("no speed passed" if best is None else
-                f"highest entry speed passed {best:.1f} km/h")
-    elif "understeer_gradient_deg_per_g" in verdict:
-        what = f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g"
-    elif verdict.get("runs"):
-        what = (f"yaw-rate response time {verdict['runs'][0]['yaw_rate_response_time_s']:.3f} "
-                "s")
-    else:
-        what = ("yaw-rate resonance "
-                f"{verdict['frequency_response']['resonance_frequency_hz']:.2f} Hz")
-    print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} ({what}); wrote "
-          f"{out / 'verdict.json'} and {out / 'index.html'}")
-    if verdict.get("note"):
-        print(f"note: {verdict['note']}", file=sys.stderr)
-    return 0 if verdict["pass"] else 1
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -339,6 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--grid", default="41x41", help="stability-map grid, yaw rates x lateral "
                    "velocities (default 41x41)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.add_argument("--quiet", action="store_true", help="no progress bar or progress lines")
     s.set_defaults(func=_cmd_reproduce)
 
     s = sub.add_parser("test", help="a standard test procedure with a verdict (exit 0 pass, "
@@ -357,7 +297,18 @@ def build_parser() -> argparse.ArgumentParser:
                    "preferred, 40 the alternative)")
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
+    s.add_argument("--quiet", action="store_true", help="no progress bar or progress lines")
     s.set_defaults(func=_cmd_test)
+
+    s = sub.add_parser("sweep", help="a parameter sweep or Monte-Carlo study from a spec file")
+    s.add_argument("spec", help="the sweep spec, TOML (docs/sweeps.md)")
+    s.add_argument("--out", required=True, help="output folder (chunks, results); an existing "
+                   "one is resumed")
+    g = s.add_mutually_exclusive_group()
+    g.add_argument("--scheduler", help="a Dask scheduler address, tcp://host:8786")
+    g.add_argument("--workers", type=int, help="start a local Dask cluster of N workers")
+    s.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    s.set_defaults(func=_cmd_sweep)
 
     s = sub.add_parser("fmu", help="export the vehicle as an FMI 2.0 co-simulation FMU")
     s.add_argument("--vehicle", help="preset name or .toml file (default: neutral)")
@@ -378,6 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--time-limit", type=float, default=2.5, help="s")
     s.add_argument("--out", required=True)
     s.add_argument("--force", action="store_true")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_cmd_stability)
     return p
 

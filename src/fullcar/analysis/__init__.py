@@ -1,4 +1,4 @@
-"""Analysis: metrics, stability maps and test procedures."""
+"""Analysis: metrics, stability maps, ride comfort and parameter sweeps."""
 
 from . import comfort
 from .comfort import seat_comfort
@@ -11,6 +11,10 @@ from .stability import StabilityMap
 from .stability import classify
 from .stability import classify_metrics
 from .stability import stability_map
+from .sweep import grid_samples
+from .sweep import monte_carlo
+from .sweep import sweep
 
 __all__ = ["StabilityCriterion", "StabilityMap", "classify", "classify_metrics", "comfort",
-           "integrate", "lr_difference", "rms", "seat_comfort", "stability_map", "value_at"]
+           "grid_samples", "integrate", "lr_difference", "monte_carlo", "rms", "seat_comfort",
+           "stability_map", "sweep", "value_at"]

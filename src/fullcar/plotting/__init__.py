@@ -321,3 +321,31 @@ def course_figure(lanes: list[dict], runs: dict, path, title: str):
     fig.tight_layout()
     _save(fig, path, 100)
     return path
+
+
+def sweep_histograms(frame, metrics, out_dir, *, params=()):
+    """One histogram per metric of a sweep's table (a Monte-Carlo study's distributions),
+    written to ``out_dir/hist_<metric>.png``; returns the paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for m in metrics:
+        values = np.asarray(frame[m], dtype=float)
+        values = values[np.isfinite(values)]
+        fig = Figure(figsize=(6, 4))
+        ax = fig.subplots()
+        ax.hist(values, bins=min(40, max(5, values.size // 10)), color="tab:blue", alpha=0.8)
+        if values.size:
+            q = np.percentile(values, [5, 50, 95])
+            for v, ls in zip(q, (":", "-", ":"), strict=True):
+                ax.axvline(v, color="k", ls=ls, lw=0.8)
+            ax.set_title(f"{m}: median {q[1]:.4g}, 5-95 % {q[0]:.4g} .. {q[2]:.4g} "
+                         f"({values.size} runs)", fontsize=9)
+        ax.set_xlabel(m)
+        ax.set_ylabel("runs")
+        ax.grid(True, alpha=0.3)
+        fig.tight_layout()
+        p = out / f"hist_{m}.png"
+        _save(fig, p, 100)
+        paths.append(p)
+    return paths

@@ -276,10 +276,13 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
     batch = any(isinstance(a, (list, tuple)) for a in (vehicle, initial, maneuver))
     vehicles = vehicles * (nb // len(vehicles))
     inits = inits * (nb // len(inits))
-    mi = np.zeros(nb, np.int64) if len(mans) == 1 else np.arange(nb, dtype=np.int64)
+    run_mans = mans * (nb // len(mans))
+    # each distinct maneuver object is packed once; run b reads table mi[b]
+    first: dict = {}
+    mi = np.array([first.setdefault(id(m), len(first)) for m in run_mans], dtype=np.int64)
+    mans = list({id(m): m for m in run_mans}.values())
     for pair in {(id(v), int(mi[b])): (v, mans[mi[b]]) for b, v in enumerate(vehicles)}.values():
         check_torques(*pair)
-    run_mans = [mans[i] for i in mi]
     maneuver = mans[0]
     kw = dict(model=model, tire=tire, control=control, dt=dt, log=log, method=method,
               substeps=substeps, limits=limits, slip_speed=slip_speed)
