@@ -127,7 +127,10 @@ def _cmd_test(args) -> int:
         if args.name != "iso4138" or args.method != "constant-radius":
             raise CLIError("--radius-m: only iso4138 --method constant-radius has a radius")
         kw["radius"] = args.radius_m
-    verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
+    from .progress import activity
+
+    with activity(args.name, enabled=False if args.quiet else None):  # counts simulated runs
+        verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
     write_procedure(out, verdict, car.name)
     if "A_deg" in verdict:
         what = f"A = {verdict['A_deg']:.1f} deg"

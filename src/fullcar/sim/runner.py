@@ -38,6 +38,7 @@ from ..models.vertical7 import pack_linear
 from ..params import Vehicle
 from ..params.packed import P_FRICTION
 from ..params.packed import pack_vehicle
+from ..progress import tick
 from ..tires import TIRE_LINEAR
 from ..tires import TIRE_LINEAR_FIXED
 from ..tires import resolve_tire
@@ -368,6 +369,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
                 amcs, run, rebuild, out, rec[:, LR.E_NVALID], road=road, dt=dt, dec=run_dec)
     res = BatchResult(_make_result(model, out[b], xout[b], rec[b], dict(meta, run=b),
                                    vehicles[b].name, dec) for b in range(nb))
+    tick(nb)
     return res if batch else res[0]
 
 
