@@ -56,7 +56,13 @@ MODEL_DOCS = {
 def rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, full=False):
     """x' of plant ``model`` into dx and its auxiliary outputs into aux (see
     :func:`~.full14.rhs14` for ``reuse`` and ``full``); ``lin`` is the packed linear model of
-    the 7-DOF vertical plant (unused by the others)."""
+    the 7-DOF vertical plant (unused by the others).
+
+    The flags are passed on as plain booleans (``bool()`` drops numba's literal type), so the
+    plants below compile once, not once per constant combination at the call sites (compile
+    time; a runtime branch costs nothing measurable here)."""
+    reuse = bool(reuse)
+    full = bool(full)
     if model == MODEL_14:
         rhs14(x, s, p, tire, tc, dx, aux, reuse, full)
     elif model == MODEL_7H:

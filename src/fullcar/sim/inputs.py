@@ -38,8 +38,9 @@ def _lerp(a, b, g, f):
 @njit(cache=True)
 def stage_inputs(t, tt, tab, hint, cout, s):
     """:func:`stage_values` at time t taking right limits (a step in the table at t applies):
-    every stage except the last of an integration step."""
-    return stage_values(t, tt, tab, hint, cout, s, False)
+    every stage except the last of an integration step. (``int`` / ``bool`` drop numba's
+    literal types: one compiled stage_values whatever the call sites pass.)"""
+    return stage_values(t, tt, tab, int(hint), cout, s, bool(False))  # noqa: UP018
 
 
 @njit(cache=True)
@@ -47,7 +48,7 @@ def stage_inputs_left(t, tt, tab, hint, cout, s):
     """:func:`stage_values` taking left limits at t: the last stage of an integration step
     ending at t, so that a step in the table at t (two rows with the same time) acts from the
     next step on, as a zero-order hold of a co-simulation's inputs does."""
-    return stage_values(t, tt, tab, hint, cout, s, True)
+    return stage_values(t, tt, tab, int(hint), cout, s, bool(True))  # noqa: UP018
 
 
 @njit(cache=True)

@@ -36,6 +36,14 @@ from .record import stop
 from .record import validity
 
 
+@njit(cache=True, inline="always")
+def _copy_row(a, i, v):
+    """a[i, :] = v element by element (a (n, m), v (m,)): the sliced assignment would compile
+    numba's shape-broadcasting code with its error messages, ~2 s of every cold start."""
+    for j in range(v.size):
+        a[i, j] = v[j]
+
+
 @njit(cache=True)
 def new_memory(nx):
     """The loop's memory that persists from sample to sample: (integrator scratch
@@ -79,8 +87,8 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
             rhs(model, x, s, p, tire, tc, lin, k1_, aux, True, True)
         fill_row(model, t, x, k1_, aux, cout, p, row)
         if dec > 0 and k % dec == 0:
-            out[k // dec] = row
-            xout[k // dec] = x
+            _copy_row(out, k // dec, row)
+            _copy_row(xout, k // dec, x)
         accumulate(k, row, rec)
         if k == 0:
             for i in range(N_CORNERS):
