@@ -105,6 +105,10 @@ AUX = Layout("auxiliary outputs of a right-hand-side evaluation", "A_", "AUX", [
            "frame x"),
     scalar("sf_y", "m/s^2", "specific force of the sprung c.g., yaw frame y"),
     scalar("sf_z", "m/s^2", "specific force of the sprung c.g., vertical (g at rest)"),
+    corner("phix", "-", "combined-slip input V_sx / u_eff (eq. 45)"),
+    corner("phiy", "-", "combined-slip input V_sy / u_eff = tan(alpha) (eq. 45)"),
+    corner("mu", "-", "friction scale of the tire (vehicle times road)"),
+    corner("dfx", "N", "dFx/d(slip) of each tire: per unit kappa, or of phix (combined)"),
 ])
 AUX.export(globals())
 

@@ -9,6 +9,7 @@ from collections import namedtuple
 from numba import njit
 
 from ..layouts.plant import A_ALPHA
+from ..layouts.plant import A_DFX
 from ..layouts.plant import A_DFXW
 from ..layouts.plant import A_FACT
 from ..layouts.plant import A_FX
@@ -17,6 +18,9 @@ from ..layouts.plant import A_FY
 from ..layouts.plant import A_FYG
 from ..layouts.plant import A_FZ
 from ..layouts.plant import A_KAPPA
+from ..layouts.plant import A_MU
+from ..layouts.plant import A_PHIX
+from ..layouts.plant import A_PHIY
 from ..layouts.plant import A_TORQUE
 from ..layouts.plant import N_FRONT
 from ..params.packed import P_CA
@@ -32,7 +36,12 @@ from ..params.packed import P_VLOW
 from ..params.packed import P_XI
 from ..params.packed import P_YI
 from ..tires.kernels import TIRE_COMBINED
+from ..tires.kernels import TIRE_PACEJKA
+from ..tires.kernels import combined_slope
+from ..tires.kernels import pure_slope
 from ..tires.kernels import tire_forces_slope
+from ..tires.kernels import x_coefficients
+from ..tires.kernels import y_coefficients
 
 CornerState = namedtuple("CornerState", ["i", "uw", "vw", "cos_steer", "sin_steer", "fz",
                                          "radius", "omega", "mu_road"])
@@ -95,40 +104,79 @@ def corner_slips(c, vlow, need_alpha):
     return den, wr, kappa, alpha, slip_v / den, -c.vw / den
 
 
-@njit(cache=True)
-def corner_forces(c, tire, p, tc, want=False):
-    """Slip (:func:`corner_slips`) and tire forces of corner state c.
-
-    Returns (fx, fy, fxg, fyg, alpha, kappa, dfxw): wheel-frame forces, ground (yaw-frame) forces
-    (eq. 4), all in N, slip angle in rad, slip ratio and, if ``want``, R dFx/domega (N s: the
-    tire's resistance to a change of wheel speed, the slip slope of the tire model times the
-    slip's derivative; 0 otherwise). Without ``want`` the combined model skips the slip angle
-    (NaN), which it does not use.
-    """
+@njit(cache=True, inline="always")
+def store_slips(aux, c, tire, p, need_alpha):
+    """Write the tire inputs of corner state c into aux: load, slip ratio, slip angle (NaN
+    unless ``need_alpha`` or the tire is not the combined one, which works with tan(alpha) =
+    phiy), the combined-slip inputs (eqs. 28, 29, 45; :func:`corner_slips`) and the friction
+    scale (vehicle times road), for :func:`corner_tires`."""
     i = c.i
-    vlow = p[P_VLOW]
-    den, wr, kappa, alpha, phix, phiy = corner_slips(c, vlow, want or tire != TIRE_COMBINED)
-    mu = p[P_FRICTION] * c.mu_road
-    fx, fy, dfx = tire_forces_slope(tire, c.fz, p[P_FZS + i], (kappa, alpha, phix, phiy), mu,
-                                    0.0, p[P_CT + i], p[P_CA + i], tc, want)
-    cd = c.cos_steer
-    sd = c.sin_steer
-    fxg = fx * cd - fy * sd
-    fyg = fx * sd + fy * cd
-    dfxw = 0.0
-    if want:
-        radius = c.radius
-        uw = c.uw
+    _, _, kappa, alpha, phix, phiy = corner_slips(c, p[P_VLOW], need_alpha or
+                                                  tire != TIRE_COMBINED)
+    aux[A_FZ + i] = c.fz
+    aux[A_KAPPA + i] = kappa
+    aux[A_ALPHA + i] = alpha
+    aux[A_PHIX + i] = phix
+    aux[A_PHIY + i] = phiy
+    aux[A_MU + i] = p[P_FRICTION] * c.mu_road
+
+
+@njit(cache=True, error_model="numpy")
+def corner_tires(tire, n, aux, p, tc, want):
+    """Tire forces of the n corners from the inputs :func:`store_slips` wrote: wheel-frame Fx,
+    Fy (N) and dFx/d(slip) (N per unit slip; with respect to kappa, or phix for the combined
+    model) into aux (``A_FX``, ``A_FY``, ``A_DFX``).
+
+    The Pacejka '89 models run as one lane loop over the corners (structure of arrays in aux,
+    branch-free per-element functions with :mod:`fullcar.vmath`'s atan/sin/cos, so that LLVM
+    vectorises it: docs/performance.md); the others corner by corner through
+    :func:`~fullcar.tires.kernels.tire_forces_slope` (``want``: their slope, else 0)."""
+    if tire == TIRE_COMBINED or tire == TIRE_PACEJKA:
+        cx = x_coefficients(tc)
+        cy = y_coefficients(tc)
         if tire == TIRE_COMBINED:
-            dslip = radius / den  # d(phix)/d(omega)
+            for i in range(n):
+                fx, fy, dfx = combined_slope(aux[A_FZ + i], aux[A_PHIX + i], aux[A_PHIY + i],
+                                             aux[A_MU + i], 0.0, cx, cy)
+                aux[A_FX + i] = fx
+                aux[A_FY + i] = fy
+                aux[A_DFX + i] = dfx
         else:
-            # d(kappa)/d(omega) with kappa = slip_v / max(|r omega|, |u_w|, v_low)
-            dk = max(max(abs(wr), abs(uw)), vlow)
-            dslip = radius / dk
-            if abs(wr) >= abs(uw) and abs(wr) >= vlow:
-                dslip -= kappa * radius * (1.0 if wr >= 0.0 else -1.0) / dk
-        dfxw = radius * dfx * dslip
-    return fx, fy, fxg, fyg, alpha, kappa, dfxw
+            for i in range(n):
+                fx, fy, dfx = pure_slope(aux[A_FZ + i], aux[A_KAPPA + i], aux[A_ALPHA + i],
+                                         aux[A_MU + i], 0.0, cx, cy)
+                aux[A_FX + i] = fx
+                aux[A_FY + i] = fy
+                aux[A_DFX + i] = dfx
+        return
+    for i in range(n):
+        slips = (aux[A_KAPPA + i], aux[A_ALPHA + i], aux[A_PHIX + i], aux[A_PHIY + i])
+        fx, fy, dfx = tire_forces_slope(tire, aux[A_FZ + i], p[P_FZS + i], slips, aux[A_MU + i],
+                                        0.0, p[P_CT + i], p[P_CA + i], tc, want)
+        aux[A_FX + i] = fx
+        aux[A_FY + i] = fy
+        aux[A_DFX + i] = dfx
+
+
+@njit(cache=True, inline="always")
+def wheel_slope(c, tire, dfx, kappa, p):
+    """R dFx/domega of corner state c, N s: the tire's resistance to a change of wheel speed,
+    its slip slope dfx (N per unit slip, :func:`corner_tires`) times the slip's derivative with
+    respect to omega (of phix = slip_v / den for the combined model, else of kappa = slip_v /
+    max(|r omega|, |u_w|, v_low))."""
+    vlow = p[P_VLOW]
+    radius = c.radius
+    uw = c.uw
+    den = max(abs(uw), vlow)
+    wr = radius * c.omega
+    if tire == TIRE_COMBINED:
+        dslip = radius / den  # d(phix)/d(omega)
+    else:
+        dk = max(max(abs(wr), abs(uw)), vlow)
+        dslip = radius / dk
+        if abs(wr) >= abs(uw) and abs(wr) >= vlow:
+            dslip -= kappa * radius * (1.0 if wr >= 0.0 else -1.0) / dk
+    return radius * dfx * dslip
 
 
 @njit(cache=True)
@@ -187,29 +235,30 @@ def store_corner(aux, i, fz, forces, tau, fact):
 
 
 @njit(cache=True, inline="always")
-def horizontal_corner(aux, reuse, full, c, tire, cmd, fact, p, tc):
-    """Everything a horizontal model needs from corner state c: its tire forces, the torque
-    applied to its wheel for the command ``cmd`` (N m) and the wheel's spin acceleration
-    J_w omega' = -F_x r + tau (eqs. 5, 21); the corner's outputs (with the active force ``fact``,
-    N) are stored in aux. Returns (fxg, fyg, omega_dot): yaw-frame forces (N) and rad/s^2.
+def corner_outputs(aux, reuse, full, c, tire, cmd, fact, p):
+    """Everything a horizontal model needs from corner state c once :func:`corner_tires` has
+    run: the ground (yaw-frame) forces of its tire (eq. 4), the torque applied to its wheel for
+    the command ``cmd`` (N m) and the wheel's spin acceleration J_w omega' = -F_x r + tau (eqs.
+    5, 21); the corner's outputs (with the active force ``fact``, N) are stored in aux. Returns
+    (fxg, fyg, omega_dot): N, N, rad/s^2.
 
     ``reuse``: the state and maneuver inputs are those of the last call and only the commands
     changed; the tire forces do not depend on them (torques act on the wheel spin, active forces
-    on the suspension), so the forces stored in aux are used. ``full``: also store R dFx/domega
-    (A_DFXW) for the exponential wheel-spin step.
+    on the suspension), so the forces and slopes stored in aux stand. ``full`` (and not reuse):
+    also store R dFx/domega (A_DFXW, :func:`wheel_slope`) for the exponential wheel-spin step.
     """
     i = c.i
-    if reuse:
-        fx = aux[A_FX + i]
-        fy = aux[A_FY + i]
-        fxg = aux[A_FXG + i]
-        fyg = aux[A_FYG + i]
-        alpha = aux[A_ALPHA + i]
-        kappa = aux[A_KAPPA + i]
-    else:
-        fx, fy, fxg, fyg, alpha, kappa, dfxw = corner_forces(c, tire, p, tc, full)
-        if full:
-            aux[A_DFXW + i] = dfxw
+    fx = aux[A_FX + i]
+    fy = aux[A_FY + i]
+    cd = c.cos_steer
+    sd = c.sin_steer
+    fxg = fx * cd - fy * sd
+    fyg = fx * sd + fy * cd
+    if full and not reuse:
+        aux[A_DFXW + i] = wheel_slope(c, tire, aux[A_DFX + i], aux[A_KAPPA + i], p)
     tau = wheel_torque(cmd, c.omega, c.fz, c.radius, p)
-    store_corner(aux, i, c.fz, (fx, fy, fxg, fyg, alpha, kappa), tau, fact)
+    aux[A_FXG + i] = fxg
+    aux[A_FYG + i] = fyg
+    aux[A_TORQUE + i] = tau
+    aux[A_FACT + i] = fact
     return fxg, fyg, (-fx * c.radius + tau) / p[P_JW]

@@ -86,10 +86,12 @@ from ..params.packed import P_RO
 from ..params.packed import P_TA
 from ..params.packed import P_XI
 from ..params.packed import P_YI
+from .corner import corner_outputs
 from .corner import corner_state
 from .corner import corner_steer
-from .corner import horizontal_corner
+from .corner import corner_tires
 from .corner import loaded_radius
+from .corner import store_slips
 from .planar import global_velocity
 from .planar import planar_mass
 from .planar import point_bias
@@ -141,6 +143,30 @@ def _eliminate(mm, rr, c, jm, rm):
             (r1 - f1 * rm, r2 - f2 * rm, r3 - f3 * rm, r4 - f4 * rm))
 
 
+@njit(cache=True, inline="always")
+def _contact(i, x, p, vel, trig, rates, mu_road):
+    """Corner i of the 14-DOF state x: its :data:`~.corner.CornerState` (the contact patch moves
+    with the link geometry: anti-dive travel, axle roll; load eq. 30), the suspension
+    compression rate (m/s; eqs. 11-12, A14-A17: wheel rate minus body corner rate) and the
+    suspension's roll and pitch arms (m). vel = (u, v, r); trig = cos/sin of roll, pitch and the
+    steer angle; rates = (roll rate, pitch rate, front and rear axle roll rates), rad/s."""
+    cph, sph, cth, sth, cdel, sdel = trig
+    pr, qr, om_f, om_r = rates
+    xi = p[P_XI + i]
+    yi = p[P_YI + i]
+    om_a = om_f if i < N_FRONT else om_r
+    arm_r = yi * cph + p[P_HR] * sph
+    arm_p = -xi * cth + p[P_HP] * sth
+    xs_dot = x[WU + i] - (x[W] + arm_r * pr + arm_p * qr)
+    xt = x[XT + i]
+    fz = p[P_KT + i] * xt if xt > 0.0 else 0.0  # eq. (30)
+    scrub = (p[P_LAM + i] * xs_dot - p[P_HPC] * cth * qr,
+             p[P_DRA + i] * cph * pr + p[P_HRC + i] * om_a)
+    c = corner_state(i, vel, scrub, corner_steer(i, cdel, sdel), fz,
+                     loaded_radius(p[P_RO], xt), x[OMEGA + i], mu_road, p)
+    return c, xs_dot, arm_r, arm_p
+
+
 @njit(cache=True)
 def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     """Time derivative of the 14-DOF state.
@@ -186,26 +212,25 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     q_z = -m * g
     q_af = 0.0
     q_ar = 0.0
+    trig = (cph, sph, cth, sth, cdel, sdel)
+    rates = (pr, qr, om_f, om_r)
+    # every corner's kinematics and slips, then the four tires in one lane loop
+    # (corner_tires), then their forces on the body and wheels
+    for i in range(N_CORNERS):
+        c, xs_dot, _, _ = _contact(i, x, p, vel, trig, rates, s[S_MU + i])
+        dx[XS + i] = xs_dot
+        dx[XT + i] = s[S_ROADV + i] - x[WU + i]  # eq. (A18), flat-road yaw frame
+        if not reuse:
+            store_slips(aux, c, tire, p, full)
+    if not reuse:
+        corner_tires(tire, int(N_CORNERS), aux, p, tc, full)
     for i in range(N_CORNERS):
         xi = p[P_XI + i]
         yi = p[P_YI + i]
-        om_a = om_f if i < N_FRONT else om_r
-        # suspension (eqs. 11-12, A14-A17): compression rate = wheel rate - body corner rate
-        arm_r = yi * cph + hr * sph
-        arm_p = -xi * cth + hp * sth
-        xs_dot = x[WU + i] - (x[W] + arm_r * pr + arm_p * qr)
+        c, xs_dot, arm_r, arm_p = _contact(i, x, p, vel, trig, rates, s[S_MU + i])
         fs = p[P_KS + i] * x[XS + i] + p[P_BS + i] * xs_dot + s[S_FACT + i]
-        dx[XS + i] = xs_dot
-        dx[XT + i] = s[S_ROADV + i] - x[WU + i]  # eq. (A18), flat-road yaw frame
-        # tire: the contact patch moves with the link geometry (anti-dive travel, axle roll)
-        xt = x[XT + i]
-        fz = p[P_KT + i] * xt if xt > 0.0 else 0.0  # eq. (30)
-        scrub = (p[P_LAM + i] * xs_dot - p[P_HPC] * cth * qr,
-                 p[P_DRA + i] * cph * pr + p[P_HRC + i] * om_a)
-        c = corner_state(i, vel, scrub, corner_steer(i, cdel, sdel), fz,
-                         loaded_radius(p[P_RO], xt), x[OMEGA + i], s[S_MU + i], p)
-        fxg, fyg, dx[OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire, s[S_TORQUE + i],
-                                                    s[S_FACT + i], p, tc)
+        fxg, fyg, dx[OMEGA + i] = corner_outputs(aux, reuse, full, c, tire, s[S_TORQUE + i],
+                                                 s[S_FACT + i], p)
         lfx = p[P_LAM + i] * fxg
         q_u += fxg
         q_v += fyg
@@ -213,7 +238,7 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
         q_p += fs * arm_r + fyg * p[P_DRA + i] * cph - lfx * arm_r
         q_q += fs * arm_p - fxg * p[P_HPC] * cth - lfx * arm_p
         q_z += fs - lfx
-        g_i = fz - p[P_MUS + i] * g - fs + lfx  # eq. (A22) with the link force
+        g_i = c.fz - p[P_MUS + i] * g - fs + lfx  # eq. (A22) with the link force
         dx[WU + i] = g_i
         side = 1.0 if yi > 0.0 else -1.0
         if i < N_FRONT:

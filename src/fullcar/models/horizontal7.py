@@ -39,15 +39,26 @@ from ..params.packed import P_RO
 from ..params.packed import P_XI
 from ..params.packed import P_XT0
 from ..params.packed import P_YI
+from .corner import corner_outputs
 from .corner import corner_state
 from .corner import corner_steer
-from .corner import horizontal_corner
+from .corner import corner_tires
 from .corner import loaded_radius
+from .corner import store_slips
 from .planar import global_velocity
 from .planar import planar_mass
 from .planar import point_bias
 from .planar import solve3_sym
 from .planar import store_planar
+
+
+@njit(cache=True, inline="always")
+def _corner(i, x, s, p, vel, steer):
+    """:data:`~.corner.CornerState` of corner i of the 7-DOF horizontal state x: rigid corner,
+    static load and radius; vel = (u, v, r), steer = (cos, sin) of the front steer angle."""
+    cdel, sdel = steer
+    return corner_state(i, vel, (0.0, 0.0), corner_steer(i, cdel, sdel), p[P_FZS + i],
+                        loaded_radius(p[P_RO], p[P_XT0 + i]), x[H_OMEGA + i], s[S_MU + i], p)
 
 
 @njit(cache=True)
@@ -71,13 +82,16 @@ def rhs7h(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     q_v = 0.0
     q_r = 0.0
     _, _, bu, bv, br = point_bias(p[P_M], (u, v), (0.0, 0.0), r, 0.0, 0.0)
+    if not reuse:  # the slips of every corner, then the four tires in one lane loop
+        for i in range(N_CORNERS):
+            store_slips(aux, _corner(i, x, s, p, vel, (cdel, sdel)), tire, p, full)
+        corner_tires(tire, int(N_CORNERS), aux, p, tc, full)
     for i in range(N_CORNERS):
         xi = p[P_XI + i]
         yi = p[P_YI + i]
-        c = corner_state(i, vel, (0.0, 0.0), corner_steer(i, cdel, sdel), p[P_FZS + i],
-                         loaded_radius(p[P_RO], p[P_XT0 + i]), x[H_OMEGA + i], s[S_MU + i], p)
-        fxg, fyg, dx[H_OMEGA + i] = horizontal_corner(aux, reuse, full, c, tire,
-                                                      s[S_TORQUE + i], 0.0, p, tc)
+        c = _corner(i, x, s, p, vel, (cdel, sdel))
+        fxg, fyg, dx[H_OMEGA + i] = corner_outputs(aux, reuse, full, c, tire, s[S_TORQUE + i],
+                                                   0.0, p)
         q_u += fxg
         q_v += fyg
         q_r += xi * fyg - yi * fxg  # eq. (3)

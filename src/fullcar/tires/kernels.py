@@ -39,6 +39,9 @@ from ..layouts.tire import PY_A10
 from ..layouts.tire import PY_A11
 from ..layouts.tire import PY_A12
 from ..layouts.tire import PY_C
+from ..vmath import vatan
+from ..vmath import vcos
+from ..vmath import vsin
 from .mf_kernels import mf_forces_slope
 
 PERCENT = 100.0  # slip ratio -> percent
@@ -53,144 +56,173 @@ TIRE_MF = 4  # Magic Formula 6.1 / 5.2 from a property file, combined slip (mf_k
 
 
 @njit(cache=True, inline="always")
-def _magic_and_slope(b, c, d, e, x, want):
-    """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36) at x (formula units) and,
-    if ``want``, its derivative D cos(C theta) C psi' / (1 + psi^2) (psi = B(1-E)x + E atan(Bx),
-    theta = atan(psi)); 0 otherwise."""
-    bx = b * x
-    psi = bx * (1.0 - e) + e * math.atan(bx)
-    ct = c * math.atan(psi)
-    y = d * math.sin(ct)
-    dy = 0.0
-    if want:
-        dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
-        dy = d * math.cos(ct) * c * dpsi / (1.0 + psi * psi)
-    return y, dy
+def x_coefficients(tc):
+    """The longitudinal coefficients (C, a1 .. a8) of tc as a tuple: what the per-element
+    functions below take, so that no array enters a lane loop's inlined body (numba's reference
+    counting of an array argument would stop LLVM from vectorising it)."""
+    return (tc[PX_C], tc[PX_A1], tc[PX_A2], tc[PX_A3], tc[PX_A4], tc[PX_A5], tc[PX_A6],
+            tc[PX_A7], tc[PX_A8])
 
 
 @njit(cache=True, inline="always")
+def y_coefficients(tc):
+    """The lateral coefficients (C, a1 .. a12) of tc as a tuple (see :func:`x_coefficients`)."""
+    return (tc[PY_C], tc[PY_A1], tc[PY_A2], tc[PY_A3], tc[PY_A4], tc[PY_A5], tc[PY_A6],
+            tc[PY_A7], tc[PY_A8], tc[PY_A9], tc[PY_A10], tc[PY_A11], tc[PY_A12])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _magic_and_slope(b, c, d, e, x):
+    """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36) at x (formula units) and
+    its derivative D cos(C theta) C psi' / (1 + psi^2) (psi = B(1-E)x + E atan(Bx),
+    theta = atan(psi)). Branch-free, with :mod:`fullcar.vmath`'s functions (<= 2 ulp)."""
+    bx = b * x
+    psi = bx * (1.0 - e) + e * vatan(bx)
+    ct = c * vatan(psi)
+    dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
+    return d * vsin(ct), d * vcos(ct) * c * dpsi / (1.0 + psi * psi)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _magic(b, c, d, e, x):
     """Magic formula D sin(C atan(B(1-E)x + E atan(Bx))) (eqs. 35-36); x in formula units."""
-    return _magic_and_slope(b, c, d, e, x, False)[0]
+    bx = b * x
+    return d * vsin(c * vatan(bx * (1.0 - e) + e * vatan(bx)))
 
 
-@njit(cache=True)
-def pacejka_x_bcd(fz_n, tc):
-    """Longitudinal C, D (N) and slope B*C*D (N per percent) at load ``fz_n`` (N), mu = 1."""
+@njit(cache=True, inline="always", error_model="numpy")
+def x_bcd(fz_n, cx):
+    """Longitudinal C, D (N), slope B*C*D (N per percent) and E at load ``fz_n`` (N), mu = 1
+    (eqs. 37-40); cx from :func:`x_coefficients`."""
+    c, a1, a2, a3, a4, a5, a6, a7, a8 = cx
     f = fz_n * 1e-3
-    c = tc[PX_C]
-    d = tc[PX_A1] * f * f + tc[PX_A2] * f
-    bcd = (tc[PX_A3] * f * f + tc[PX_A4] * f) / math.exp(tc[PX_A5] * f)
-    e = tc[PX_A6] * f * f + tc[PX_A7] * f + tc[PX_A8]
-    return c, d, bcd, e
+    bcd = (a3 * f * f + a4 * f) / math.exp(a5 * f)
+    return c, a1 * f * f + a2 * f, bcd, a6 * f * f + a7 * f + a8
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def y_bcd(fz_n, camber_deg, cy):
+    """Lateral C, D (N), slope B*C*D (N per degree), E, Sh (deg) and Sv (N) at load ``fz_n``
+    (eqs. 37-42); cy from :func:`y_coefficients`."""
+    c, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12 = cy
+    f = fz_n * 1e-3
+    bcd = a3 * vsin(a4 * vatan(a5 * f)) * (1.0 - a12 * abs(camber_deg))
+    return (c, a1 * f * f + a2 * f, bcd, a6 * f * f + a7 * f + a8, a9 * camber_deg,
+            (a10 * f * f + a11 * f) * camber_deg)
+
+
+@njit(cache=True, error_model="numpy")
+def pacejka_x_bcd(fz_n, tc):
+    """Longitudinal C, D (N), slope B*C*D (N per percent) and E at load ``fz_n`` (N), mu = 1."""
+    return x_bcd(fz_n, x_coefficients(tc))
+
+
+@njit(cache=True, error_model="numpy")
 def pacejka_y_bcd(fz_n, camber_deg, tc):
     """Lateral C, D (N), slope B*C*D (N per degree), E, Sh (deg) and Sv (N) at load ``fz_n``."""
-    f = fz_n * 1e-3
-    c = tc[PY_C]
-    d = tc[PY_A1] * f * f + tc[PY_A2] * f
-    bcd = tc[PY_A3] * math.sin(tc[PY_A4] * math.atan(tc[PY_A5] * f))
-    bcd *= 1.0 - tc[PY_A12] * abs(camber_deg)
-    e = tc[PY_A6] * f * f + tc[PY_A7] * f + tc[PY_A8]
-    sh = tc[PY_A9] * camber_deg
-    sv = (tc[PY_A10] * f * f + tc[PY_A11] * f) * camber_deg
-    return c, d, bcd, e, sh, sv
+    return y_bcd(fz_n, camber_deg, y_coefficients(tc))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def pure_slope(fz, kappa, alpha, mu, camber, cx, cy):
+    """Pure-slip forces (Fx, Fy), N (eqs. 35-42, H = V = 0 for Fx; Sh = a9 gamma, Sv for Fy),
+    and dFx/dkappa, N per unit slip; branch-free (selects), the per-element function of every
+    Pacejka '89 pure-slip evaluation (public class and vehicle models).
+
+    fz: vertical load, N (<= 0 gives 0); kappa: slip ratio; alpha, camber: rad; mu: friction
+    scale (peak D scaled by mu, the slip stiffness B*C*D kept). A force whose D or B*C*D is not
+    positive is 0 (Fy without its Sv then)."""
+    g = camber * DEG
+    c, d, bcd, e = x_bcd(fz, cx)
+    d *= mu
+    ok = (fz > 0.0) & (d > 0.0) & (bcd > 0.0)
+    fx, dfx = _magic_and_slope(bcd / (c * d), c, d, e, kappa * PERCENT)
+    c, d, bcd, e, sh, sv = y_bcd(fz, g, cy)
+    d *= mu
+    oky = (fz > 0.0) & (d > 0.0) & (bcd > 0.0)
+    fy = _magic(bcd / (c * d), c, d, e, alpha * DEG + sh) + sv
+    return (fx if ok else 0.0), (fy if oky else 0.0), (dfx * PERCENT if ok else 0.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def combined_slope(fz, phix, phiy, mu, camber, cx, cy):
+    """Combined-slip forces (Fx, Fy), N, by the theoretical-slip method of eqs. (43)-(46), and
+    dFx/dphix, N per unit slip; branch-free (selects), the per-element function of every
+    combined-slip evaluation (public class and vehicle models).
+
+    phix = V_sx / u_eff (the slip ratio with the wheel-centre speed as denominator), phiy =
+    V_sy / u_eff = tan(alpha). The resultant slip phi = hypot(phix, phiy) is fed to the pure
+    longitudinal formula as a slip ratio and to the lateral one as the slip angle atan(phi); each
+    force takes its share phi_j / phi (eq. 46). At phi < 1e-12 the ratio F(phi)/phi is replaced
+    by its limit, the slip stiffness, so no epsilon enters. The camber shift Sv is added to Fy
+    (while fz > 0). With Fx = phix g(phi), g = F_x0(phi)/phi: dFx/dphix = g (1 - c^2) +
+    c^2 F_x0'(phi), c = phix/phi. A force whose D or B*C*D is not positive is 0.
+    """
+    g = camber * DEG
+    phi = math.sqrt(phix * phix + phiy * phiy)
+    small = phi < 1e-12
+    ph = 1.0 if small else phi
+    c, d, bcd, e = x_bcd(fz, cx)
+    d *= mu
+    okx = (fz > 0.0) & (d > 0.0) & (bcd > 0.0)
+    f0, df0 = _magic_and_slope(bcd / (c * d), c, d, e, ph * PERCENT)
+    gx = bcd * PERCENT if small else f0 / ph
+    c2 = phix * phix / (ph * ph)
+    dfx = gx if small else gx * (1.0 - c2) + c2 * PERCENT * df0
+    c, d, bcd, e, sh, sv = y_bcd(fz, g, cy)
+    d *= mu
+    oky = (fz > 0.0) & (d > 0.0) & (bcd > 0.0)
+    gy = bcd * DEG if small else _magic(bcd / (c * d), c, d, e, vatan(ph) * DEG + sh) / ph
+    gy = gy if oky else 0.0
+    fy = phiy * gy + sv if fz > 0.0 else 0.0
+    return (phix * gx if okx else 0.0), fy, (dfx if okx else 0.0)
+
+
+@njit(cache=True, error_model="numpy")
 def pacejka_fx_slope(fz, kappa, mu, tc, want):
     """Pure longitudinal force, N (eqs. 35-40, H = V = 0), and, if ``want``, its slope
-    dFx/dkappa, N per unit slip (else 0).
+    dFx/dkappa, N per unit slip (else 0); :func:`pure_slope`.
 
     fz: vertical load, N (<= 0 gives 0); kappa: slip ratio (fraction); mu: friction scale
     (peak D is scaled by mu, the slip stiffness B*C*D is kept).
     """
-    if fz <= 0.0:
-        return 0.0, 0.0
-    c, d, bcd, e = pacejka_x_bcd(fz, tc)
-    d *= mu
-    if d <= 0.0 or bcd <= 0.0:
-        return 0.0, 0.0
-    b = bcd / (c * d)
-    f, df = _magic_and_slope(b, c, d, e, kappa * PERCENT, want)
-    return f, df * PERCENT
+    cx = x_coefficients(tc)
+    fx, _, dfx = pure_slope(fz, kappa, 0.0, mu, 0.0, cx, y_coefficients(tc))
+    return fx, (dfx if want else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pacejka_fx(fz, kappa, mu, tc):
     """Pure longitudinal force, N (:func:`pacejka_fx_slope` without the slope)."""
     return pacejka_fx_slope(fz, kappa, mu, tc, False)[0]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pacejka_fy(fz, alpha, mu, camber, tc):
-    """Pure lateral force, N (eqs. 35-42).
+    """Pure lateral force, N (eqs. 35-42); :func:`pure_slope`.
 
     fz: load, N; alpha: slip angle, rad; camber: rad (shifts H = a9 gamma, V, eq. 41-42).
     """
-    if fz <= 0.0:
-        return 0.0
-    g = camber * DEG
-    c, d, bcd, e, sh, sv = pacejka_y_bcd(fz, g, tc)
-    d *= mu
-    if d <= 0.0 or bcd <= 0.0:
-        return 0.0
-    b = bcd / (c * d)
-    return _magic(b, c, d, e, alpha * DEG + sh) + sv
+    return pure_slope(fz, 0.0, alpha, mu, camber, x_coefficients(tc), y_coefficients(tc))[1]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want):
-    """Combined-slip forces (Fx, Fy), N, by the theoretical-slip method of eqs. (43)-(46), and,
-    if ``want``, dFx/dphix (N per unit slip; else 0).
-
-    phix = V_sx / u_eff (the slip ratio with the wheel-centre speed as denominator), phiy =
-    V_sy / u_eff = tan(alpha). The resultant slip phi = hypot(phix, phiy) is fed to the pure
-    longitudinal formula as a slip ratio and to the lateral one as the slip angle atan(phi); each
-    force takes its share phi_j / phi (eq. 46). At phi = 0 the ratio F(phi)/phi is replaced by its
-    limit, the slip stiffness, so no epsilon enters. The camber shift Sv is added to Fy. With
-    Fx = phix g(phi), g = F_x0(phi)/phi: dFx/dphix = g (1 - c^2) + c^2 F_x0'(phi), c = phix/phi.
-    """
-    if fz <= 0.0:
-        return 0.0, 0.0, 0.0
-    g = camber * DEG
-    phi = math.sqrt(phix * phix + phiy * phiy)
-    cx, dx, bcdx, ex = pacejka_x_bcd(fz, tc)
-    cy, dy, bcdy, ey, sh, sv = pacejka_y_bcd(fz, g, tc)
-    dx *= mu
-    dy *= mu
-    gx = 0.0
-    gy = 0.0
-    dfx = 0.0
-    if phi < 1e-12:
-        # limits of F(phi)/phi at phi -> 0: slope B*C*D per unit slip / per unit tan(alpha)
-        if dx > 0.0 and bcdx > 0.0:
-            gx = bcdx * PERCENT
-            dfx = gx
-        if dy > 0.0 and bcdy > 0.0:
-            gy = bcdy * DEG
-    else:
-        if dx > 0.0 and bcdx > 0.0:
-            f0, df0 = _magic_and_slope(bcdx / (cx * dx), cx, dx, ex, phi * PERCENT, want)
-            gx = f0 / phi
-            if want:
-                c2 = phix * phix / (phi * phi)
-                dfx = gx * (1.0 - c2) + c2 * PERCENT * df0
-        if dy > 0.0 and bcdy > 0.0:
-            gy = _magic(bcdy / (cy * dy), cy, dy, ey, math.atan(phi) * DEG + sh) / phi
-    return phix * gx, phiy * gy + sv, dfx
+    """Combined-slip forces (Fx, Fy), N (:func:`combined_slope`), and, if ``want``,
+    dFx/dphix (N per unit slip; else 0)."""
+    fx, fy, dfx = combined_slope(fz, phix, phiy, mu, camber, x_coefficients(tc),
+                                 y_coefficients(tc))
+    return fx, fy, (dfx if want else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pacejka_combined(fz, phix, phiy, mu, camber, tc):
     """Combined-slip forces (Fx, Fy), N (:func:`pacejka_combined_slope` without the slope)."""
     fx, fy, _ = pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, False)
     return fx, fy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
     """Linear tire (eqs. 26-27): Fx = Fz/Fz,static * C_t * kappa, Fy = Fz/Fz,static * C_a * alpha.
 
@@ -203,7 +235,7 @@ def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
     return ratio * c_t * kappa, ratio * c_a * alpha
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want):
     """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame and, if
     ``want``, dFx/d(slip) in N per unit slip (else 0): with respect to kappa for the linear and
@@ -223,9 +255,12 @@ def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want
         fx, fy = linear_forces(load, fz_static, kappa, alpha, c_t, c_a)
         dfx = mu * load / fz_static * c_t if (want and load > 0.0) else 0.0
         return mu * fx, mu * fy, dfx
-    if code == TIRE_PACEJKA:
-        fx, dfx = pacejka_fx_slope(fz, kappa, mu, tc, want)
-        return fx, pacejka_fy(fz, alpha, mu, camber, tc), dfx
     if code == TIRE_MF:
         return mf_forces_slope(fz, kappa, alpha, mu, camber, tc, want)
-    return pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want)
+    cx = x_coefficients(tc)
+    cy = y_coefficients(tc)
+    if code == TIRE_PACEJKA:
+        fx, fy, dfx = pure_slope(fz, kappa, alpha, mu, camber, cx, cy)
+    else:
+        fx, fy, dfx = combined_slope(fz, phix, phiy, mu, camber, cx, cy)
+    return fx, fy, (dfx if want else 0.0)

@@ -69,22 +69,30 @@ def _as_arrays(names: tuple[str, ...], values: tuple) -> list[np.ndarray]:
     return [np.ascontiguousarray(a).ravel() for a in arrs]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fx_loop(fz, kappa, mu, tc, out):
+    cx = K.x_coefficients(tc)
+    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        out[i] = K.pacejka_fx(fz[i], kappa[i], mu, tc)
+        out[i] = K.pure_slope(fz[i], kappa[i], 0.0, mu, 0.0, cx, cy)[0]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fy_loop(fz, alpha, camber, mu, tc, out):
+    cx = K.x_coefficients(tc)
+    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        out[i] = K.pacejka_fy(fz[i], alpha[i], mu, camber[i], tc)
+        out[i] = K.pure_slope(fz[i], 0.0, alpha[i], mu, camber[i], cx, cy)[1]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _comb_loop(fz, kappa, alpha, camber, mu, tc, ox, oy):
+    cx = K.x_coefficients(tc)
+    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        ox[i], oy[i] = K.pacejka_combined(fz[i], kappa[i], math.tan(alpha[i]), mu, camber[i], tc)
+        fx, fy, _ = K.combined_slope(fz[i], kappa[i], math.tan(alpha[i]), mu, camber[i], cx, cy)
+        ox[i] = fx
+        oy[i] = fy
 
 
 @njit(cache=True)
