@@ -144,6 +144,19 @@ def vcos(x):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def vsincos(x):
+    """(sin(x), cos(x)) from one reduction: exactly :func:`vsin` and :func:`vcos` (the same
+    polynomials and selects), for half the work where both are needed."""
+    r, q = _reduce(x)
+    s = _sin_poly(r)
+    c = _cos_poly(r)
+    odd = (q & 1) == 1
+    vs = c if odd else s
+    vc = s if odd else c
+    return (-vs if q >= 2 else vs), (-vc if (q == 1 or q == 2) else vc)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def vatan2(y, x):
     """atan2(y, x), rad, in (-pi, pi]: vatan of the smaller over the larger magnitude and the
     octant by selects (the signs of zeros as atan2's). Maximum error 2 ulp (tested)."""

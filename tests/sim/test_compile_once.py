@@ -35,7 +35,7 @@ def calls(go, tire, x, s, p, tc, lin, dx, aux, tt, tab, cout):
 z = np.zeros
 calls(False, 2, z(27), z(64), z(400), z(64), z((16, 16)), z(27), z(200), z(2), z((2, 16)), z(32))
 funcs = {"rhs14": full14.rhs14, "rhs7h": horizontal7.rhs7h,
-         "corner_tires": corner.corner_tires, "tire_forces_slope": kernels.tire_forces_slope,
+         "corner_tires": corner.corner_tires, "other_forces_slope": kernels.other_forces_slope,
          "stage_values": inputs.stage_values}
 print(json.dumps({k: [str(s) for s in f.signatures] for k, f in funcs.items()}))
 """

@@ -38,8 +38,8 @@ from ..params.packed import P_YI
 from ..tires.kernels import TIRE_COMBINED
 from ..tires.kernels import TIRE_PACEJKA
 from ..tires.kernels import combined_slope
+from ..tires.kernels import other_forces_slope
 from ..tires.kernels import pure_slope
-from ..tires.kernels import tire_forces_slope
 from ..tires.kernels import x_coefficients
 from ..tires.kernels import y_coefficients
 
@@ -130,7 +130,7 @@ def corner_tires(tire, n, aux, p, tc, want):
     The Pacejka '89 models run as one lane loop over the corners (structure of arrays in aux,
     branch-free per-element functions with :mod:`fullcar.vmath`'s atan/sin/cos, so that LLVM
     vectorises it: docs/performance.md); the others corner by corner through
-    :func:`~fullcar.tires.kernels.tire_forces_slope` (``want``: their slope, else 0)."""
+    :func:`~fullcar.tires.kernels.other_forces_slope` (``want``: their slope, else 0)."""
     if tire == TIRE_COMBINED or tire == TIRE_PACEJKA:
         cx = x_coefficients(tc)
         cy = y_coefficients(tc)
@@ -151,8 +151,8 @@ def corner_tires(tire, n, aux, p, tc, want):
         return
     for i in range(n):
         slips = (aux[A_KAPPA + i], aux[A_ALPHA + i], aux[A_PHIX + i], aux[A_PHIY + i])
-        fx, fy, dfx = tire_forces_slope(tire, aux[A_FZ + i], p[P_FZS + i], slips, aux[A_MU + i],
-                                        0.0, p[P_CT + i], p[P_CA + i], tc, want)
+        fx, fy, dfx = other_forces_slope(tire, aux[A_FZ + i], p[P_FZS + i], slips, aux[A_MU + i],
+                                         0.0, p[P_CT + i], p[P_CA + i], tc, want)
         aux[A_FX + i] = fx
         aux[A_FY + i] = fy
         aux[A_DFX + i] = dfx

@@ -40,8 +40,8 @@ from ..layouts.tire import PY_A11
 from ..layouts.tire import PY_A12
 from ..layouts.tire import PY_C
 from ..vmath import vatan
-from ..vmath import vcos
 from ..vmath import vsin
+from ..vmath import vsincos
 from .mf_kernels import mf_forces_slope
 
 PERCENT = 100.0  # slip ratio -> percent
@@ -80,7 +80,8 @@ def _magic_and_slope(b, c, d, e, x):
     psi = bx * (1.0 - e) + e * vatan(bx)
     ct = c * vatan(psi)
     dpsi = b * (1.0 - e) + e * b / (1.0 + bx * bx)
-    return d * vsin(ct), d * vcos(ct) * c * dpsi / (1.0 + psi * psi)
+    sn, cs = vsincos(ct)
+    return d * sn, d * cs * c * dpsi / (1.0 + psi * psi)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -179,6 +180,22 @@ def combined_slope(fz, phix, phiy, mu, camber, cx, cy):
 
 
 @njit(cache=True, error_model="numpy")
+def pacejka_pure_slope(fz, kappa, alpha, mu, camber, tc):
+    """:func:`pure_slope` with the coefficient vector tc: the one compiled copy the scalar
+    callers share (the lane loop inlines its own)."""
+    return pure_slope(fz, kappa, alpha, mu, camber, x_coefficients(tc), y_coefficients(tc))
+
+
+@njit(cache=True, error_model="numpy")
+def pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want):
+    """Combined-slip forces (Fx, Fy), N (:func:`combined_slope`), and, if ``want``,
+    dFx/dphix (N per unit slip; else 0)."""
+    fx, fy, dfx = combined_slope(fz, phix, phiy, mu, camber, x_coefficients(tc),
+                                 y_coefficients(tc))
+    return fx, fy, (dfx if want else 0.0)
+
+
+@njit(cache=True, error_model="numpy")
 def pacejka_fx_slope(fz, kappa, mu, tc, want):
     """Pure longitudinal force, N (eqs. 35-40, H = V = 0), and, if ``want``, its slope
     dFx/dkappa, N per unit slip (else 0); :func:`pure_slope`.
@@ -186,8 +203,7 @@ def pacejka_fx_slope(fz, kappa, mu, tc, want):
     fz: vertical load, N (<= 0 gives 0); kappa: slip ratio (fraction); mu: friction scale
     (peak D is scaled by mu, the slip stiffness B*C*D is kept).
     """
-    cx = x_coefficients(tc)
-    fx, _, dfx = pure_slope(fz, kappa, 0.0, mu, 0.0, cx, y_coefficients(tc))
+    fx, _, dfx = pacejka_pure_slope(fz, kappa, 0.0, mu, 0.0, tc)
     return fx, (dfx if want else 0.0)
 
 
@@ -203,16 +219,7 @@ def pacejka_fy(fz, alpha, mu, camber, tc):
 
     fz: load, N; alpha: slip angle, rad; camber: rad (shifts H = a9 gamma, V, eq. 41-42).
     """
-    return pure_slope(fz, 0.0, alpha, mu, camber, x_coefficients(tc), y_coefficients(tc))[1]
-
-
-@njit(cache=True, error_model="numpy")
-def pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want):
-    """Combined-slip forces (Fx, Fy), N (:func:`combined_slope`), and, if ``want``,
-    dFx/dphix (N per unit slip; else 0)."""
-    fx, fy, dfx = combined_slope(fz, phix, phiy, mu, camber, x_coefficients(tc),
-                                 y_coefficients(tc))
-    return fx, fy, (dfx if want else 0.0)
+    return pacejka_pure_slope(fz, 0.0, alpha, mu, camber, tc)[1]
 
 
 @njit(cache=True, error_model="numpy")
@@ -236,6 +243,21 @@ def linear_forces(fz, fz_static, kappa, alpha, c_t, c_a):
 
 
 @njit(cache=True, error_model="numpy")
+def other_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want):
+    """:func:`tire_forces_slope` for the models outside the vehicles' Pacejka lane loop: the
+    linear tires and the Magic Formula (the vehicles' fallback, which so does not compile the
+    Pacejka scalar path)."""
+    kappa, alpha, _, _ = slips
+    if code == TIRE_MF:
+        return mf_forces_slope(fz, kappa, alpha, mu, camber, tc, want)
+    # the fixed-stiffness tire is the load-scaled one at its static load while it touches
+    load = fz if code == TIRE_LINEAR else (fz_static if fz > 0.0 else 0.0)
+    fx, fy = linear_forces(load, fz_static, kappa, alpha, c_t, c_a)
+    dfx = mu * load / fz_static * c_t if (want and load > 0.0) else 0.0
+    return mu * fx, mu * fy, dfx
+
+
+@njit(cache=True, error_model="numpy")
 def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want):
     """Dispatch on the tire model code; returns (Fx, Fy) in N in the wheel frame and, if
     ``want``, dFx/d(slip) in N per unit slip (else 0): with respect to kappa for the linear and
@@ -247,20 +269,13 @@ def tire_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want
     ``tc`` then the MF coefficient vector), the combined-slip inputs phix, phiy (eq. 45) the
     combined model. fz, fz_static in N; mu the friction scale; camber in rad; c_t (N) and c_a
     (N/rad) the linear tire's stiffnesses; tc the coefficient vector (layout ``PX_*``, ``PY_*``).
+    The vehicle models evaluate the Pacejka '89 codes in their lane loop
+    (:func:`fullcar.models.corner.corner_tires`) with the same per-element functions.
     """
     kappa, alpha, phix, phiy = slips
-    if code == TIRE_LINEAR or code == TIRE_LINEAR_FIXED:
-        # the fixed-stiffness tire is the load-scaled one at its static load while it touches
-        load = fz if code == TIRE_LINEAR else (fz_static if fz > 0.0 else 0.0)
-        fx, fy = linear_forces(load, fz_static, kappa, alpha, c_t, c_a)
-        dfx = mu * load / fz_static * c_t if (want and load > 0.0) else 0.0
-        return mu * fx, mu * fy, dfx
-    if code == TIRE_MF:
-        return mf_forces_slope(fz, kappa, alpha, mu, camber, tc, want)
-    cx = x_coefficients(tc)
-    cy = y_coefficients(tc)
     if code == TIRE_PACEJKA:
-        fx, fy, dfx = pure_slope(fz, kappa, alpha, mu, camber, cx, cy)
-    else:
-        fx, fy, dfx = combined_slope(fz, phix, phiy, mu, camber, cx, cy)
-    return fx, fy, (dfx if want else 0.0)
+        fx, fy, dfx = pacejka_pure_slope(fz, kappa, alpha, mu, camber, tc)
+        return fx, fy, (dfx if want else 0.0)
+    if code == TIRE_COMBINED:
+        return pacejka_combined_slope(fz, phix, phiy, mu, camber, tc, want)
+    return other_forces_slope(code, fz, fz_static, slips, mu, camber, c_t, c_a, tc, want)

@@ -69,30 +69,23 @@ def _as_arrays(names: tuple[str, ...], values: tuple) -> list[np.ndarray]:
     return [np.ascontiguousarray(a).ravel() for a in arrs]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True)
 def _fx_loop(fz, kappa, mu, tc, out):
-    cx = K.x_coefficients(tc)
-    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        out[i] = K.pure_slope(fz[i], kappa[i], 0.0, mu, 0.0, cx, cy)[0]
+        out[i] = K.pacejka_pure_slope(fz[i], kappa[i], 0.0, mu, 0.0, tc)[0]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True)
 def _fy_loop(fz, alpha, camber, mu, tc, out):
-    cx = K.x_coefficients(tc)
-    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        out[i] = K.pure_slope(fz[i], 0.0, alpha[i], mu, camber[i], cx, cy)[1]
+        out[i] = K.pacejka_pure_slope(fz[i], 0.0, alpha[i], mu, camber[i], tc)[1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True)
 def _comb_loop(fz, kappa, alpha, camber, mu, tc, ox, oy):
-    cx = K.x_coefficients(tc)
-    cy = K.y_coefficients(tc)
     for i in range(fz.size):
-        fx, fy, _ = K.combined_slope(fz[i], kappa[i], math.tan(alpha[i]), mu, camber[i], cx, cy)
-        ox[i] = fx
-        oy[i] = fy
+        ox[i], oy[i], _ = K.pacejka_combined_slope(fz[i], kappa[i], math.tan(alpha[i]), mu,
+                                                   camber[i], tc, False)
 
 
 @njit(cache=True)
