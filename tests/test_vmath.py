@@ -10,6 +10,7 @@ from fullcar.vmath import vatan
 from fullcar.vmath import vatan2
 from fullcar.vmath import vcos
 from fullcar.vmath import vsin
+from fullcar.vmath import vsincos
 
 
 @njit(error_model="numpy")
@@ -75,3 +76,22 @@ def test_vsin_vcos_vatan2_within_2_ulp():
     _loop3(xs, ys, a, b, o)
     ref = np.arctan2(ys, xs)
     assert np.all(_ulp(o, ref) <= 2.0) and np.array_equal(np.signbit(o), np.signbit(ref))
+
+
+@njit(error_model="numpy")
+def _loop_sincos(x, o1, o2):
+    for i in range(x.size):
+        o1[i], o2[i] = vsincos(x[i])
+
+
+def test_vsincos_is_vsin_and_vcos():
+    """One reduction for both: bit for bit the separate functions (so the 2 ulp bound above
+    holds), over dense, random and quadrant-boundary arguments and NaN / inf."""
+    rng = np.random.default_rng(11)
+    x = np.concatenate([np.linspace(-20, 20, 100_001), rng.uniform(-1e5, 1e5, 50_000),
+                        np.arange(-64, 65) * np.pi / 4, [np.nan, np.inf, -np.inf, 0.0, -0.0]])
+    s, c, a, b, o = (np.empty_like(x) for _ in range(5))
+    _loop_sincos(x, s, c)
+    _loop3(x, x, a, b, o)
+    assert np.array_equal(s, a, equal_nan=True) and np.array_equal(c, b, equal_nan=True)
+    assert np.array_equal(np.signbit(s), np.signbit(a))
