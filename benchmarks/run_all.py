@@ -3,6 +3,7 @@ this machine. Takes a few minutes on 2 cores."""
 
 from __future__ import annotations
 
+import math
 import os
 import resource
 import subprocess
@@ -43,6 +44,65 @@ def esc_amc(car, preview):
     return [ESC(car), AMC(car, preview=preview)]
 
 
+def tire_lanes():
+    """The four corners' tires as the vehicle evaluates them (one SIMD lane loop) against the
+    same per-element functions called corner by corner through the scalar dispatch."""
+    from numba import njit
+
+    from fullcar.layouts import plant as LP
+    from fullcar.models.corner import corner_tires
+    from fullcar.tires.kernels import TIRE_COMBINED
+    from fullcar.tires.kernels import TIRE_PACEJKA
+    from fullcar.tires.kernels import tire_forces_slope
+    from fullcar.tires.models import load_pacejka_coefficients
+
+    @njit
+    def lanes(n, code, aux, p, tc):
+        acc = 0.0
+        for _ in range(n):
+            aux[LP.A_PHIX] += 1e-12
+            corner_tires(code, 4, aux, p, tc, True)
+            acc += aux[LP.A_FX]
+        return acc
+
+    @njit
+    def scalar(n, code, aux, tc):
+        acc = 0.0
+        for _ in range(n):
+            aux[LP.A_PHIX] += 1e-12
+            for i in range(4):
+                fx, fy, d = tire_forces_slope(code, aux[LP.A_FZ + i], 4000.0,
+                                              (aux[LP.A_KAPPA + i], aux[LP.A_ALPHA + i],
+                                               aux[LP.A_PHIX + i], aux[LP.A_PHIY + i]),
+                                              aux[LP.A_MU + i], 0.0, 1.0, 1.0, tc, True)
+                aux[LP.A_FX + i] = fx
+                aux[LP.A_FY + i] = fy
+                aux[LP.A_DFX + i] = d
+            acc += aux[LP.A_FX]
+        return acc
+
+    tc = load_pacejka_coefficients()
+    rng = np.random.default_rng(0)
+    print("\n1b. the four tires of one evaluation: SIMD lane loop vs the same functions corner by "
+          "corner")
+    for code, label in ((TIRE_COMBINED, "combined"), (TIRE_PACEJKA, "pure slip")):
+        aux = np.zeros(LP.N_AUX)
+        for i in range(4):
+            aux[LP.A_FZ + i] = rng.uniform(2000, 6000)
+            aux[LP.A_KAPPA + i] = aux[LP.A_PHIX + i] = rng.normal(0, 0.05)
+            aux[LP.A_ALPHA + i] = rng.normal(0, 0.05)
+            aux[LP.A_PHIY + i] = math.tan(aux[LP.A_ALPHA + i])
+            aux[LP.A_MU + i] = 1.0
+        n = 500_000
+        lanes(10, code, aux, np.zeros(200), tc)
+        scalar(10, code, aux, tc)
+        t_l = best(lambda n=n, code=code, aux=aux: lanes(n, code, aux, np.zeros(200), tc),
+                   n=3) / n
+        t_s = best(lambda n=n, code=code, aux=aux: scalar(n, code, aux, tc), n=3) / n
+        line(f"Pacejka '89 {label}: lane loop / corner by corner (scalar vmath)",
+             f"{t_l * 1e9:6.0f} / {t_s * 1e9:4.0f} ns per 4 tires  (x{t_s / t_l:.1f})")
+
+
 def main() -> None:
     print(f"fullcar {fullcar.__version__} benchmarks: {os.cpu_count()} cores, numba "
           f"{numba.__version__}, threads {numba.get_num_threads()}")
@@ -75,6 +135,8 @@ def main() -> None:
                                                     log="metrics"))
         line(f"us per RK4 step ({label}, no controller, metrics only)",
              f"{t / nsteps * 1e6:8.2f} us")
+
+    tire_lanes()
 
     print("\n2. batch scaling (combined tires, 10 s, metrics only)")
     for label, ctrl in (("ESC", "esc"), ("ESC+AMC deterministic", "esc+amc"),
