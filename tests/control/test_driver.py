@@ -192,3 +192,45 @@ def test_driver_runs_beside_the_esc_and_bad_input_is_refused():
         SpeedControl(speed_kph=-5)
     with pytest.raises(InputError, match="lookahead"):
         PointFollower(path=path, lookahead=0)
+
+
+def test_the_step_after_a_driver_sample_uses_the_new_steer():
+    """At a sample the driver moves the steer; the loop must then evaluate the tires afresh
+    for the step's first stage (not reuse those of the old steer). One integration step
+    rebuilt here from the logged state, steer and torque commands, with a fresh first-stage
+    evaluation, lands on the next logged state bit for bit, at every sample."""
+    from fullcar.layouts import control as LCo
+    from fullcar.layouts import plant as LP
+    from fullcar.models.dispatch import rhs
+    from fullcar.params.packed import pack_vehicle
+    from fullcar.sim.expstep import exp_rk4_step
+    from fullcar.sim.expstep import make_work
+    from fullcar.sim.inputs import stage_inputs
+    from fullcar.sim.loop import pad_maneuvers
+    from fullcar.tires.kernels import TIRE_COMBINED
+    from fullcar.tires.models import Pacejka89
+
+    car = fullcar.vehicle("neutral")
+    path = Path(np.array([0.0, 400.0]), np.array([0.5, 0.5]))
+    man = M.straight(speed_kph=60, duration=1.0)
+    r = fullcar.simulate(car, man, tire="combined", substeps=1,
+                         control=PreviewDriver(path=path, speed=SpeedControl()))
+    steer = r["steer"]
+    assert np.ptp(np.diff(steer[1:40])) > 1e-5  # the driver moves the steer every sample
+    p = pack_vehicle(car, 2.0)
+    tc = Pacejka89().coefficients
+    tt, tab = pad_maneuvers([man])
+    lin = np.zeros((1, 1))
+    dt = float(r.time[1] - r.time[0])
+    for k in range(1, 40):
+        cout = np.zeros(LCo.N_COUT)
+        cout[LCo.O_STEER] = steer[k]  # the straight maneuver steers 0
+        for i, c in enumerate(("fl", "fr", "rl", "rr")):
+            cout[LCo.O_DRIVE + i] = r[f"torque_{c}"][k]  # applied = commanded here (no c_rr)
+        wk = make_work(27)
+        x = np.ascontiguousarray(r.states[k]).copy()
+        stage_inputs(k * dt, tt[0], tab[0], 0, cout, wk.s)
+        rhs(LP.MODEL_14, x, wk.s, p, TIRE_COMBINED, tc, lin, wk.k[0], wk.aux, False, True)
+        exp_rk4_step(LP.MODEL_14, TIRE_COMBINED, x, k * dt, dt, (tt[0], tab[0]), cout, p, tc,
+                     lin, wk)
+        assert np.array_equal(x, r.states[k + 1]), k

@@ -132,11 +132,13 @@ def test_automatic_schedule_is_one_step(neutral, speed_kph):
     assert np.array_equal(a.states, b.states)
 
 
-@pytest.mark.parametrize("model", ["14dof", "7dof-h"])
-def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
+@pytest.mark.parametrize("model,active", [("14dof", True), ("14dof", False), ("7dof-h", False)])
+def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model, active):
     """After a controller changes the commands, the loop re-evaluates the right-hand side with
-    the stored tire forces (reuse=True); that must equal a fresh evaluation bit for bit, and so
-    must an inner-stage evaluation that skips the logged-only outputs."""
+    the stored tire forces (reuse=True, dx and aux holding the previous call's outputs, as in
+    the loop); that must equal a fresh evaluation bit for bit, with new active forces (the whole
+    body again) or with new torques only (only the wheels are updated), and so must an
+    inner-stage evaluation that skips the logged-only outputs."""
     code = MODEL_14 if model == "14dof" else MODEL_7H
     p = pack_vehicle(neutral, 2.0)
     tc = Pacejka89().coefficients
@@ -144,6 +146,8 @@ def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
                       yaw_rate=0.2)
     omega = L.OMEGA if model == "14dof" else L.H_OMEGA
     x[omega : omega + 4] *= np.array([1.02, 0.97, 1.05, 0.9])
+    if model == "14dof":  # off the static deflections, so loaded and static radii differ
+        x[L.XT : L.XT + 4] *= np.array([1.1, 0.9, 1.05, 0.95])
     s = np.zeros(L.N_STAGE)
     s[L.S_STEER] = 0.03
     s[L.S_MU : L.S_MU + 4] = 1.0
@@ -152,8 +156,9 @@ def test_reused_tire_forces_equal_a_fresh_evaluation(neutral, model):
     aux = np.zeros(L.N_AUX)
     rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx0, aux, False, True)
     s[L.S_TORQUE : L.S_TORQUE + 4] = [0.0, 0.0, -400.0, 250.0]
-    s[L.S_FACT : L.S_FACT + 4] = [800.0, -800.0, 300.0, -300.0]
-    dx_reuse = np.empty(x.size)
+    if active:
+        s[L.S_FACT : L.S_FACT + 4] = [800.0, -800.0, 300.0, -300.0]
+    dx_reuse = dx0.copy()
     rhs(code, x, s, p, TIRE_COMBINED, tc, lin, dx_reuse, aux, True, True)
     dx_fresh = np.empty(x.size)
     aux2 = np.zeros(L.N_AUX)

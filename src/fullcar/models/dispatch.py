@@ -9,7 +9,10 @@ import numpy as np
 from numba import njit
 
 from ..layouts.plant import A_DFXW
+from ..layouts.plant import A_FACT
+from ..layouts.plant import A_FX
 from ..layouts.plant import A_FZ
+from ..layouts.plant import A_TORQUE
 from ..layouts.plant import H_OMEGA
 from ..layouts.plant import H_U
 from ..layouts.plant import H_V
@@ -20,6 +23,7 @@ from ..layouts.plant import MODEL_14
 from ..layouts.plant import N_AUX
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import OMEGA
+from ..layouts.plant import S_FACT
 from ..layouts.plant import S_STEER
 from ..layouts.plant import S_TORQUE
 from ..layouts.plant import XT
@@ -38,6 +42,7 @@ from ..params.packed import P_XT0
 from ..params.packed import P_YI
 from .corner import corner_steer
 from .corner import loaded_radius
+from .corner import wheel_torque
 from .corner import wheel_torque_slope
 from .full14 import rhs14
 from .horizontal7 import rhs7h
@@ -55,7 +60,9 @@ MODEL_DOCS = {
 @njit(cache=True)
 def rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, full=False):
     """x' of plant ``model`` into dx and its auxiliary outputs into aux (see
-    :func:`~.full14.rhs14` for ``reuse`` and ``full``); ``lin`` is the packed linear model of
+    :func:`~.full14.rhs14` for ``reuse`` and ``full``: with ``reuse``, dx and aux must hold the
+    previous call's outputs, and if the active forces are unchanged only the wheels are
+    updated, :func:`_wheels_only`); ``lin`` is the packed linear model of
     the 7-DOF vertical plant (unused by the others).
 
     The flags are passed on as plain booleans (``bool()`` drops numba's literal type), so the
@@ -63,12 +70,48 @@ def rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, full=False):
     time; a runtime branch costs nothing measurable here)."""
     reuse = bool(reuse)
     full = bool(full)
+    if reuse and model != MODEL_7V and _forces_held(model, s, aux):
+        _wheels_only(model, x, s, p, dx, aux)
+        return
     if model == MODEL_14:
         rhs14(x, s, p, tire, tc, dx, aux, reuse, full)
     elif model == MODEL_7H:
         rhs7h(x, s, p, tire, tc, dx, aux, reuse, full)
     else:
         rhs7v(x, s, p, lin, dx, aux)
+
+
+@njit(cache=True, inline="always")
+def _radius(model, x, p, i):
+    """Rolling radius of wheel i, m: loaded by the 14-DOF tire deflection, static otherwise."""
+    return loaded_radius(p[P_RO], x[XT + i] if model == MODEL_14 else p[P_XT0 + i])
+
+
+@njit(cache=True, inline="always")
+def _forces_held(model, s, aux):
+    """True when the active suspension forces of the stage inputs are those the previous
+    evaluation stored (always for the 7-DOF horizontal model, which has none)."""
+    if model != MODEL_14:
+        return True
+    for i in range(N_CORNERS):
+        if s[S_FACT + i] != aux[A_FACT + i]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _wheels_only(model, x, s, p, dx, aux):
+    """A ``reuse`` evaluation in which only the wheel torques changed (the ESC's commands): the
+    torques enter nothing but the wheel spins (eqs. 5, 21), so dx and aux keep the previous
+    call's values except each wheel's torque and spin acceleration, computed as
+    :func:`~.corner.corner_outputs` does. Bit-identical to the full evaluation, about a fifth of
+    the body's work fewer per controller sample."""
+    o = planar_indices(model)[3]
+    for i in range(N_CORNERS):
+        radius = _radius(model, x, p, i)
+        tau = wheel_torque(s[S_TORQUE + i], x[o + i], aux[A_FZ + i], radius, p)
+        aux[A_TORQUE + i] = tau
+        dx[o + i] = (-aux[A_FX + i] * radius + tau) / p[P_JW]
 
 
 @njit(cache=True)
@@ -113,10 +156,7 @@ def spin_modes(model, x, s, p, aux, sc):
     sdel = math.sin(s[S_STEER])
     for i in range(N_CORNERS):
         c, sn = corner_steer(i, cdel, sdel)
-        if model == MODEL_14:
-            radius = loaded_radius(p[P_RO], x[XT + i])
-        else:
-            radius = loaded_radius(p[P_RO], p[P_XT0 + i])
+        radius = _radius(model, x, p, i)
         sc[i, SC_TW] = radius
         sc[i, SC_TU] = c
         sc[i, SC_TV] = sn

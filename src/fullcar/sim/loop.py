@@ -14,6 +14,7 @@ from ..control.step import control_step
 from ..layouts.control import N_COUT
 from ..layouts.control import N_CSTATE
 from ..layouts.plant import N_CORNERS
+from ..layouts.plant import S_STEER
 from ..layouts.run import RC_CTRL
 from ..layouts.run import RC_DEC
 from ..layouts.run import RC_MODEL
@@ -83,8 +84,10 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
         if ctrl != 0:
             fill_row(model, t, x, k1_, aux, cout, p, row)
             control_step(ctrl, k, dt, row, s, cp, cs, cout)
+            steer = s[S_STEER]
             hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
-            rhs(model, x, s, p, tire, tc, lin, k1_, aux, True, True)
+            # the tire forces stand unless the steer moved (a driver's command)
+            rhs(model, x, s, p, tire, tc, lin, k1_, aux, s[S_STEER] == steer, True)
         fill_row(model, t, x, k1_, aux, cout, p, row)
         if dec > 0 and k % dec == 0:
             _copy_row(out, k // dec, row)
