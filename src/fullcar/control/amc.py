@@ -188,7 +188,7 @@ class AMC(BuiltinController):
     def pack(self, ctx: PackContext) -> np.ndarray:
         """The AMC's parameters for a run (:meth:`params` with the run's context)."""
         return self.params(dt=ctx.dt, model=ctx.model, maneuver=ctx.maneuver, static=ctx.static,
-                           table=ctx.table, feedforward=ctx.feedforward)
+                           table=ctx.table, feedforward=ctx.feedforward, once=ctx.once)
 
     def batch_feedforward(self, tables, dt: float) -> list:
         """:meth:`feedforward_tables` (the deterministic preview's, all runs at once)."""
@@ -257,18 +257,18 @@ class AMC(BuiltinController):
                 "S_pre": S}
 
     def params(self, *, dt: float, model: str, maneuver=None, static=None, table=None,
-               mode=None, feedforward=None) -> np.ndarray:
+               mode=None, feedforward=None, once=None) -> np.ndarray:
         """The packed AMC block (layout ``CA_*`` after the ESC block), without the ESC part.
 
         ``static`` = (x_s, x_t) static compressions to subtract (eqs. 88-89; zero on the linear
         plant); ``table`` (n, 8) the deterministic preview [w, theta_d, phi_d] per sample;
-        ``feedforward`` (n, 6) that table already passed through :meth:`feedforward_table`.
+        ``feedforward`` (n, 6) that table already passed through :meth:`feedforward_table`;
+        ``once`` a :meth:`.builtin.PackContext.once` that shares the parts that do not depend on
+        the table between the runs of one composition.
         """
         if maneuver is not None and self.preview_time > maneuver.duration:
             raise InputError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
                              f"maneuver ({maneuver.duration:g} s)")
-        d = self.design(dt)
-        npv = d["np"]
         if feedforward is not None:
             ff = feedforward
         elif table is not None:
@@ -278,6 +278,20 @@ class AMC(BuiltinController):
         mode_code = PREVIEW_MODES[self.preview] if mode is None else mode
         if mode_code == AMC_DETERMINISTIC and table is None:
             mode_code = AMC_HOLD  # first pass of the deterministic iteration
+        key = ("amc", id(self), mode_code, ff.shape[0],
+               None if static is None else (np.asarray(static[0], float).tobytes(),
+                                            np.asarray(static[1], float).tobytes()))
+        def make():
+            return self._blocks(dt, static, mode_code, ff.shape[0])
+
+        block, clip = make() if once is None else once(key, make)
+        return np.concatenate([block, ff.ravel(), clip])
+
+    def _blocks(self, dt: float, static, mode_code: int, ntab: int) -> tuple:
+        """The parts of :meth:`params` that do not depend on the preview table: the parameter
+        block (its ``ntab`` rows of table announced) and the rate-mode clip gains."""
+        d = self.design(dt)
+        npv = d["np"]
         mghr, mghp = self._mgh()
         F = d["F"]
         ahead = np.append(np.arange(1, npv + 1), npv).astype(float)
@@ -285,7 +299,7 @@ class AMC(BuiltinController):
         block = LC.AMC_PARAMS.pack({
             "mode": mode_code, "np": npv, "mghr": mghr, "mghp": mghp,
             "roll_lim": self.roll_limit, "pitch_lim": self.pitch_limit, "fmax": self.max_force,
-            "ntab": ff.shape[0], "alpha": self.filter_alpha(dt),
+            "ntab": ntab, "alpha": self.filter_alpha(dt),
             "est": MOMENT_ESTIMATES[self.moment_estimate],
             "mhr": self.vehicle.sprung_mass * max(self.vehicle.cg_to_roll_axis, 1e-6),
             "ay_max": self.vehicle.friction * self.vehicle.gravity,
@@ -298,7 +312,7 @@ class AMC(BuiltinController):
                            force_limit=self.max_force, actuator=self.actuator, dt=dt,
                            slide=self.slide_thresholds()),
         })
-        return np.concatenate([block, ff.ravel(), self._rate_clip_gains(d)])
+        return block, self._rate_clip_gains(d)
 
     @staticmethod
     def _rate_clip_gains(d) -> np.ndarray:

@@ -19,8 +19,9 @@ class PackContext:
     """What a controller's parameters may depend on, for one run: the vehicle, the sample
     period dt (s), the plant model, the maneuver, the static compressions (x_s, x_t) (4,) m
     each (14-DOF) or None, the deterministic preview table of this pass (or None), its
-    feed-forward (from :meth:`BuiltinController.batch_feedforward`, or None) and the
-    simulation's tire (name, code, model)."""
+    feed-forward (from :meth:`BuiltinController.batch_feedforward`, or None), the
+    simulation's tire (name, code, model) and ``memo``, a dictionary shared by the runs of one
+    composition (:meth:`once`)."""
 
     vehicle: object
     dt: float
@@ -30,6 +31,18 @@ class PackContext:
     table: object = None
     feedforward: object = None
     tire: tuple | None = None
+    memo: dict | None = None
+
+    def once(self, key, make):
+        """``make()``, computed once per composition for a hashable ``key`` that names everything
+        the value depends on that can differ between the runs of one composition (dt, model,
+        maneuver and tire cannot; the vehicle, the statics, the table can); without a memo,
+        computed each time. The value is shared between runs: callers must not change it."""
+        if self.memo is None:
+            return make()
+        if key not in self.memo:
+            self.memo[key] = make()
+        return self.memo[key]
 
 
 class BuiltinController:

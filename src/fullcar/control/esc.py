@@ -196,8 +196,9 @@ class ESC(BuiltinController):
     needs = "a horizontal plant (14dof or 7dof-h)"
 
     def pack(self, ctx: PackContext) -> np.ndarray:
-        """The ESC's block for a run (:meth:`params` with the run's tire)."""
-        return self.params(ctx.tire)
+        """The ESC's block for a run (:meth:`params` with the run's tire; the same for every run
+        of a composition, so computed once)."""
+        return ctx.once(("esc", id(self)), lambda: self.params(ctx.tire))
 
     @classmethod
     def thesis(cls, vehicle, variant: str = "variable", **gains) -> ESC:

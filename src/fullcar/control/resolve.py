@@ -105,12 +105,13 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
     heads, tails, passes = [], [], []
     code = CTRL_NONE
     names: list[str] = []
+    memo: dict = {}  # what a controller packs alike for many runs (PackContext.once)
     for b, v in enumerate(vehicles):
         ctrls = by_vehicle[id(v)]
         ctx = PackContext(vehicle=v, dt=dt, model=model, maneuver=maneuver,
                           static=None if statics is None else statics[b],
                           table=None if tables is None else tables[b], feedforward=ff[b],
-                          tire=tire)
+                          tire=tire, memo=memo)
         packed = {c.slot: c.pack(ctx) for c in ctrls}
         code = CTRL_NONE
         for c in ctrls:

@@ -107,6 +107,7 @@ def _settings(vehicles, model: str, tire_code: int, tire_model, limits: Limits,
               dt: float) -> np.ndarray:
     """The run settings vector (``SET_*``): sample period, validity limits and the stiffness
     figures of the sub-step schedule (the largest over the batch's vehicles)."""
+    vehicles = list({id(v): v for v in vehicles}.values())  # each distinct vehicle once
     return LR.RUN_SETTINGS.pack({
         "dt": float(dt), "roll": limits.roll, "pitch": limits.pitch,
         "liftoff_time": limits.liftoff_time, "wheel_speed": limits.wheel_speed,
@@ -319,7 +320,9 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
     tc = tm.coefficients
     nout = int(round(maneuver.duration / dt)) + 1
     check_budget(nb, nout, dec, model, control, limits)
-    P = np.stack([pack_vehicle(v, slip_speed) for v in vehicles])
+    packed = {id(v): pack_vehicle(v, slip_speed)  # once per vehicle object
+              for v in {id(v): v for v in vehicles}.values()}
+    P = np.stack([packed[id(v)] for v in vehicles])
     P[:, P_FRICTION] *= tm.mu
     X0, speeds = _initial_states(model, P, tcode, tc, run_mans, inits)
     settings = _settings(vehicles, model, tcode, tm, limits, dt)
