@@ -65,9 +65,24 @@ def _valid(n, model, x, row, ref, p, settings, dt):
         validity(model, x, row, ref, p, settings, 0, dt)
 
 
+RESTORE = 100
+"""The controllers' memory is restored from the run's every RESTORE calls: called on one row
+10^5 times, their filter states decay to subnormal numbers, whose arithmetic is ~10x slower
+than in a run (measured: the AMC step 1,000 ns instead of 310 ns)."""
+
+
 @njit
-def _esc(n, dt, row, cp, cs, cout, tire, tc, production):
-    for _ in range(n):
+def _restore(cs, cs0, k):
+    if k % RESTORE == 0:
+        for j in range(cs.size):
+            cs[j] = cs0[j]
+
+
+@njit
+def _esc(n, dt, row, cp, cs0, cout, tire, tc, production):
+    cs = cs0.copy()
+    for k in range(n):
+        _restore(cs, cs0, k)
         if production:
             esc_production_step(dt, row, cp, cs, cout, tire, tc)
         else:
@@ -75,15 +90,19 @@ def _esc(n, dt, row, cp, cs, cout, tire, tc, production):
 
 
 @njit
-def _amc(n, row, s, cp, cs, cout):
+def _amc(n, row, s, cp, cs0, cout):
+    cs = cs0.copy()
     for k in range(n):
-        amc_step(k, row, s, cp, cs, cout)
+        _restore(cs, cs0, k)
+        amc_step(400 + k % RESTORE, row, s, cp, cs, cout)
 
 
 @njit
-def _driver(n, dt, row, cp, cs, cout):
+def _driver(n, dt, row, cp, cs0, cout):
+    cs = cs0.copy()
     for k in range(n):
-        driver_step(k, dt, row, cp, cs, cout)
+        _restore(cs, cs0, k)
+        driver_step(400 + k % RESTORE, dt, row, cp, cs, cout)
 
 
 def _mid_run(control, steer_deg=3.0, samples=400):

@@ -42,6 +42,31 @@ def test_stepper_equals_simulate_with_steps_in_the_table(control):
     assert np.array_equal(st2.state(), r.states[-1])
 
 
+@pytest.mark.parametrize("name", ["esc+amc", "amc-lq", "amc-thesis"])
+def test_stepper_names_the_amc_as_simulate_does_with_the_rate_preview(name):
+    """A stepped run cannot preview deterministically, so each AMC name gets its own controller
+    (control="amc" the AMC within the travel, "amc-lq" the LQ law, "amc-thesis" the thesis's
+    estimate) with the rate preview: states equal to simulate's with that controller."""
+    from fullcar.control import AMC
+    from fullcar.control import ConstrainedAMC
+
+    car = fullcar.vehicle("sedan")
+    ctrl = {"esc+amc": ["esc", ConstrainedAMC(car, preview="rate")],
+            "amc-lq": [AMC(car, preview="rate")],
+            "amc-thesis": [AMC.thesis(car, preview="rate")]}[name]
+    man = M.from_table([0, 0.5, 0.5, 1.5], [0, 0, 4.0, 4.0], speed_kph=90)
+    r = fullcar.simulate(car, man, tire="combined", control=ctrl)
+    st = Stepper(car, tire="combined", control=name, speed=25.0)
+    xs = [st.state()]
+    for k in range(300):
+        if k == 100:
+            st.set_inputs(steer=np.radians(4.0))
+        st.step(1)
+        xs.append(st.state())
+    assert np.array_equal(np.array(xs), r.states)
+    assert np.abs(r["f_act_fl"]).max() > 100.0  # the AMC acts
+
+
 def test_stepper_stops_with_an_event_and_refuses_bad_input():
     car = fullcar.vehicle("oversteer")
     st = Stepper(car, tire="combined", speed=30.0)

@@ -146,20 +146,34 @@ def _clip_count(z, rate, lim, npv):
     return int(a_max), edge
 
 
+@njit(cache=True, inline="always")
+def _rate_attitude_term(cp, i, c, z, rate, m, edge):
+    """Actuator i's share of :func:`amc_rate_attitude_ff` for channel c, given the clip count
+    ``m`` and the limit ``edge`` of :func:`_clip_count` (the same for the four actuators)."""
+    npv = int(cp[CA_NP])
+    w = npv + 2
+    base = CA_TAB + int(cp[CA_NTAB]) * N_TAB
+    o0 = base + (2 * c) * N_CORNERS * w + i * w  # C0 block of channel c, row i
+    o1 = o0 + N_CORNERS * w  # C1 block of channel c, row i
+    whole = npv + 1  # C0[i, np + 1]: the sum over the whole window
+    return z * cp[o0 + m] + rate * cp[o1 + m] + edge * (cp[o0 + whole] - cp[o0 + m])
+
+
+@njit(cache=True, inline="always")
+def _channel_clip(cp, c, z, rate):
+    """:func:`_clip_count` of attitude channel c (0: theta_d at the pitch limit, 1: phi_d at the
+    roll limit)."""
+    lim = cp[CA_PITCH_LIM] if c == 0 else cp[CA_ROLL_LIM]
+    return _clip_count(z, rate, lim, int(cp[CA_NP]))
+
+
 @njit(cache=True)
 def amc_rate_attitude_ff(cp, i, c, z, rate):
     """Rate-mode preview feed-forward of actuator i from attitude channel c (0: theta_d, 1:
     phi_d): sum_s F_s[i, Z_THETA + c] clip(z + a_s rate, -lim, lim) over the window, from the
     cumulative gains stored after the deterministic table (O(1); docs/amc.md)."""
-    npv = int(cp[CA_NP])
-    w = npv + 2
-    base = CA_TAB + int(cp[CA_NTAB]) * N_TAB
-    lim = cp[CA_PITCH_LIM] if c == 0 else cp[CA_ROLL_LIM]
-    m, edge = _clip_count(z, rate, lim, npv)
-    o0 = base + (2 * c) * N_CORNERS * w + i * w  # C0 block of channel c, row i
-    o1 = o0 + N_CORNERS * w  # C1 block of channel c, row i
-    whole = npv + 1  # C0[i, np + 1]: the sum over the whole window
-    return z * cp[o0 + m] + rate * cp[o1 + m] + edge * (cp[o0 + whole] - cp[o0 + m])
+    m, edge = _channel_clip(cp, c, z, rate)
+    return _rate_attitude_term(cp, i, c, z, rate, m, edge)
 
 
 @njit(cache=True)
@@ -202,24 +216,23 @@ def amc_step(k, row, s, cp, cs, cout):
     cs[CS_AMC_MY] += al * (my - cs[CS_AMC_MY])
     z[Z_MX] = cs[CS_AMC_MX]
     z[Z_MY] = cs[CS_AMC_MY]
-    th_d, ph_d = amc_desired(z[Z_MX], z[Z_MY], cp)
-    th_d, ph_d = govern(th_d, ph_d, z[Z_MX], z[Z_MY], cp)
-    if cs[CS_AMC_INIT] == 0.0:
-        cs[CS_AMC_TH] = th_d
-        cs[CS_AMC_PH] = ph_d
-    th_d = shape_attitude(th_d, cs[CS_AMC_TH], cp)
-    ph_d = shape_attitude(ph_d, cs[CS_AMC_PH], cp)
-    cs[CS_AMC_TH] = th_d
-    cs[CS_AMC_PH] = ph_d
-    z[Z_THETA] = th_d
-    z[Z_PHI] = ph_d
     deterministic = mode == AMC_DETERMINISTIC and ntab > 0
     kk = k if k < ntab else ntab - 1
-    if deterministic:
+    if deterministic:  # eq. (80), governed and shaped, is in the table
         th_d = cp[CA_TAB + kk * N_TAB + TB_THETA]
         ph_d = cp[CA_TAB + kk * N_TAB + TB_PHI]
-        z[Z_THETA] = th_d
-        z[Z_PHI] = ph_d
+    else:
+        th_d, ph_d = amc_desired(z[Z_MX], z[Z_MY], cp)
+        th_d, ph_d = govern(th_d, ph_d, z[Z_MX], z[Z_MY], cp)
+        if cs[CS_AMC_INIT] == 0.0:
+            cs[CS_AMC_TH] = th_d
+            cs[CS_AMC_PH] = ph_d
+        th_d = shape_attitude(th_d, cs[CS_AMC_TH], cp)
+        ph_d = shape_attitude(ph_d, cs[CS_AMC_PH], cp)
+        cs[CS_AMC_TH] = th_d
+        cs[CS_AMC_PH] = ph_d
+    z[Z_THETA] = th_d
+    z[Z_PHI] = ph_d
     if cs[CS_AMC_INIT] == 0.0:
         cs[CS_AMC_INIT] = 1.0
         for j in range(N_Z):
@@ -231,6 +244,10 @@ def amc_step(k, row, s, cp, cs, cout):
         rate[j] = cs[CS_AMC_RATE + j]
         cs[CS_AMC_PREV + j] = z[j]
     rate_mode = mode == AMC_RATE and not deterministic
+    m_th, e_th, m_ph, e_ph = 0, 0.0, 0, 0.0
+    if rate_mode:  # where each attitude channel's extrapolation meets its limit
+        m_th, e_th = _channel_clip(cp, 0, z[Z_THETA], rate[Z_THETA])
+        m_ph, e_ph = _channel_clip(cp, 1, z[Z_PHI], rate[Z_PHI])
     fade = slide_gain(row[G_BETA], row[G_U], row[G_YAW_RATE], cp)
     if cp[CA_SLIDE_BETA] > 0.0:  # the share falls by slide_off, rises by slide_on per sample
         if cs[CS_AMC_FADE] == 0.0 and k == 0:
@@ -251,8 +268,8 @@ def amc_step(k, row, s, cp, cs, cout):
             for j in range(N_DIST):
                 acc += cp[CA_FSUM + i * N_Z + j] * z[j] + cp[CA_FRATE + i * N_Z + j] * rate[j]
             # the extrapolated desired attitude, clipped to the limits of eq. (80)
-            acc += amc_rate_attitude_ff(cp, i, 0, z[Z_THETA], rate[Z_THETA])
-            acc += amc_rate_attitude_ff(cp, i, 1, z[Z_PHI], rate[Z_PHI])
+            acc += _rate_attitude_term(cp, i, 0, z[Z_THETA], rate[Z_THETA], m_th, e_th)
+            acc += _rate_attitude_term(cp, i, 1, z[Z_PHI], rate[Z_PHI], m_ph, e_ph)
         else:
             for j in range(N_Z):
                 acc += cp[CA_FSUM + i * N_Z + j] * z[j]

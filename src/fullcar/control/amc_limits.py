@@ -69,9 +69,10 @@ def governor_rows(design: dict, travel, force_limit: float) -> tuple:
 
 
 @njit(cache=True, inline="always")
-def _violation(t0, t1, mx, my, cp):
+def _violation(t0, t1, mx, my, cp, cap=math.inf):
     """Largest constraint excess of the targets (t0, t1) = (theta_d, phi_d) at moments (mx, my),
-    each row relative to its bound (<= 0: feasible)."""
+    each row relative to its bound (<= 0: feasible). Stops at the first row whose excess is above
+    ``cap`` and returns that excess (the caller only needs to know that it is above)."""
     worst = -math.inf
     for j in range(N_GOV):
         g = CA_GOV_G + GOV_COLS * j
@@ -80,6 +81,8 @@ def _violation(t0, t1, mx, my, cp):
         v = (cp[g] * t0 + cp[g + GOV_SECOND] * t1 + cp[w] * mx + cp[w + GOV_SECOND] * my - h) / h
         if v > worst:
             worst = v
+            if worst > cap:
+                return worst
     return worst
 
 
@@ -107,13 +110,15 @@ def govern(th, ph, mx, my, cp):
     allowed travel and every actuator within its force (:func:`governor_rows`), at the held
     moments (mx, my) (N m). A two-variable QP solved exactly: the unconstrained target; else its
     projection on a violated constraint's line where that is feasible (then optimal); else the
-    projections on every line and the intersections of each pair, the feasible one of least
-    cost (tested against a dense QP). If none is feasible (the moments alone exceed the
-    travel), the candidate of least largest violation. Off (cp[CA_GOV] = 0): (th, ph)."""
+    feasible vertex of two lines, one of them violated, with non-negative multipliers (the KKT
+    point, :func:`_kkt_vertex`); else the projections on every line and the intersections of
+    each pair, the feasible one of least cost (tested against a dense QP). If none is feasible
+    (the moments alone exceed the travel), the candidate of least largest violation. Off
+    (cp[CA_GOV] = 0): (th, ph)."""
     if cp[CA_GOV] == 0.0:
         return th, ph
     tol = 1e-9
-    if _violation(th, ph, mx, my, cp) <= tol:
+    if _violation(th, ph, mx, my, cp, tol) <= tol:
         return th, ph
     # the projection on a violated constraint's line, where feasible, is the optimum: the
     # feasible set lies inside that half-plane, whose nearest point it is (the usual case)
@@ -122,8 +127,60 @@ def govern(th, ph, mx, my, cp):
         if a0 * a0 + a1 * a1 == 0.0 or a0 * th + a1 * ph <= bj:
             continue
         c0, c1 = _project(th, ph, a0, a1, bj)
-        if _violation(c0, c1, mx, my, cp) <= tol:
+        if _violation(c0, c1, mx, my, cp, tol) <= tol:
             return c0, c1
+    # the optimum has an active constraint that the target violates (KKT: t - t* is a
+    # non-negative combination of the active rows' normals), so the candidates on a violated
+    # line come first; only if none is feasible are all candidates needed (the least violation)
+    violated = 0
+    for j in range(N_GOV):
+        a0, a1, bj = _line(j, mx, my, cp)
+        if a0 * th + a1 * ph > bj:
+            violated |= 1 << j
+    found, c0, c1 = _kkt_vertex(th, ph, mx, my, cp, violated, tol)
+    if found:
+        return c0, c1
+    return _candidates(th, ph, mx, my, cp, tol)[1:]
+
+
+@njit(cache=True)
+def _kkt_vertex(th, ph, mx, my, cp, violated, tol):
+    """The optimum where two constraints are active: the feasible vertex of lines j and l (one
+    of them in the bit set ``violated``) whose multipliers are non-negative (t - v = lambda_j a_j
+    + lambda_l a_l, lambda >= 0: the KKT point of the convex QP, so the optimum). Returns
+    (True, vertex) or (False, 0, 0) where there is none (then the least-cost enumeration
+    decides)."""
+    for j in range(N_GOV):
+        a0, a1, bj = _line(j, mx, my, cp)
+        nn = a0 * a0 + a1 * a1
+        if nn == 0.0:
+            continue
+        rj = a0 * th + a1 * ph - bj  # the target's excess over line j
+        for l in range(j + 1, N_GOV):
+            if not ((violated >> j) & 1 or (violated >> l) & 1):
+                continue
+            e0, e1, bl = _line(l, mx, my, cp)
+            rl = e0 * th + e1 * ph - bl
+            # the multipliers solve the Gram system [a_j a_l]' [a_j a_l] lambda = (r_j, r_l),
+            # whose determinant is >= 0: their signs without a division
+            gjl = a0 * e0 + a1 * e1
+            if (e0 * e0 + e1 * e1) * rj - gjl * rl < 0.0 or nn * rl - gjl * rj < 0.0:
+                continue  # a negative multiplier: not the optimum
+            det = a0 * e1 - a1 * e0
+            if abs(det) <= 1e-12 * math.sqrt(nn * (e0 * e0 + e1 * e1)):
+                continue
+            c0 = (bj * e1 - a1 * bl) / det
+            c1 = (a0 * bl - e0 * bj) / det
+            if _violation(c0, c1, mx, my, cp, tol) <= tol:
+                return True, c0, c1
+    return False, 0.0, 0.0
+
+
+@njit(cache=True)
+def _candidates(th, ph, mx, my, cp, tol):
+    """The governor's candidates: the projections on each line and the vertices of each pair.
+    Returns (True, the feasible one of least cost) or (False, the one of least largest
+    violation)."""
     best0, best1 = 0.0, 0.0
     best_cost = math.inf
     least0, least1 = 0.0, 0.0
@@ -143,16 +200,18 @@ def govern(th, ph, mx, my, cp):
                     continue
                 c0 = (bj * e1 - a1 * bl) / det
                 c1 = (a0 * bl - e0 * bj) / det
-            v = _violation(c0, c1, mx, my, cp)
+            cost = (c0 - th) ** 2 + (c1 - ph) ** 2
+            if best_cost < math.inf and cost >= best_cost:
+                continue  # cannot be the optimum (and, a feasible point known, least is moot)
+            # a row above max(tol, least) decides: neither feasible nor of less violation
+            v = _violation(c0, c1, mx, my, cp, max(tol, least))
             if v <= tol:
-                cost = (c0 - th) ** 2 + (c1 - ph) ** 2
-                if cost < best_cost:
-                    best_cost, best0, best1 = cost, c0, c1
+                best_cost, best0, best1 = cost, c0, c1
             elif v < least:
                 least, least0, least1 = v, c0, c1
     if best_cost < math.inf:
-        return best0, best1
-    return least0, least1
+        return True, best0, best1
+    return False, least0, least1
 
 
 SLIDE_FADE = 0.5

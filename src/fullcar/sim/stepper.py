@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..control import AMC
+from ..control import ConstrainedAMC
 from ..control import resolve_control
 from ..control.protocol import bind_controllers
 from ..control.protocol import split_control
@@ -23,6 +24,8 @@ from ..layouts.plant import IN_STEER
 from ..layouts.plant import IN_TORQUE
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import N_INPUT
+from ..layouts.plant import XS
+from ..layouts.plant import XT
 from ..layouts.signals import INDEX
 from ..layouts.signals import N_SIG
 from ..maneuvers import straight
@@ -48,15 +51,22 @@ FOREVER = 2**62
 
 def _controller(control, vehicle):
     """The controllers of a name for a stepped run: the AMC's deterministic preview needs the
-    whole maneuver in advance, so an AMC named here previews by the rate of change instead."""
+    whole maneuver in advance, so an AMC named here (``amc``, ``amc-lq``, ``amc-thesis``, as
+    :func:`fullcar.simulate` reads them) previews by the rate of change instead."""
     if control in (None, "none"):
         return None
     if isinstance(control, str) and "amc" in control:
-        parts = [p for p in control.split("+") if "amc" not in p]
-        amc = AMC.thesis(vehicle) if "amc-thesis" in control else AMC(vehicle, preview="rate")
-        if amc.preview == "deterministic":
-            amc = AMC(vehicle, preview="rate")
-        return [*parts, amc]
+        out = []
+        for part in control.split("+"):
+            if part == "amc":
+                out.append(ConstrainedAMC(vehicle, preview="rate"))
+            elif part == "amc-lq":
+                out.append(AMC(vehicle, preview="rate"))
+            elif part == "amc-thesis":
+                out.append(AMC.thesis(vehicle, preview="rate"))
+            else:
+                out.append(part)
+        return out
     return control
 
 
@@ -96,8 +106,12 @@ class Stepper:
                                    [initial])
         self._settings = _settings([vehicle], model, code, tm, limits, self.dt)
         builtin, users = split_control(control)
+        # the AMC measures from the static compressions (eqs. 88-89), as in simulate
+        statics = ([(x0[XS : XS + N_CORNERS].copy(), x0[XT : XT + N_CORNERS].copy())]
+                   if model == "14dof" else None)
         ctrl, cp, meta, _ = resolve_control(_controller(builtin, vehicle), [vehicle],
-                                            model=model, dt=self.dt, tire=(name, code, tm))
+                                            model=model, dt=self.dt, statics=statics,
+                                            tire=(name, code, tm))
         self._users = bind_controllers(users, model=model, dt=self.dt,
                                        taken=written_by(builtin, vehicle) if users else {})
         for u in self._users:
