@@ -150,6 +150,10 @@ def test_cold_cache_is_announced_once_and_warmup_fills_it(tmp_path, monkeypatch,
         assert main([*argv, str(tmp_path / f"o{cold}")]) == 0
         err = [ln for ln in capsys.readouterr().err.splitlines() if "compiling" in ln]
         assert len(err) == (1 if cold else 0), err
+        # a refused input says its one line, not the notice (nothing compiles)
+        assert main(["run", "--maneuver", "step", "--vehicle", "", "--out",
+                     str(tmp_path / "r")]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
     monkeypatch.undo()
     assert main(["warmup", "--quiet"]) == 0
     assert not _cache.is_cold()

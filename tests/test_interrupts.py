@@ -55,12 +55,25 @@ def test_interrupt_in_quick_subcommands(monkeypatch, tmp_path, capsys, command):
     assert capsys.readouterr().err.strip().splitlines() == ["fullcar: interrupted"]
 
 
-def _interrupt(argv, out: Path, *, wait_for: str | None = None, after: float = 3.0):
-    """Start ``fullcar argv``, wait for ``wait_for`` (a line on stdout, or ``".part"``: a
-    temporary output file, i.e. in the middle of a write) or else ``after`` seconds (past the
-    import), send SIGINT; returns (exit code, stderr lines)."""
+def _default_sigint():
+    """In the child before exec: SIGINT's default disposition, whatever the test run inherited
+    (a background job of a non-interactive shell starts with SIGINT ignored, and an ignored
+    signal stays ignored across exec)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _ignored_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _interrupt(argv, out: Path, *, wait_for: str | None = None, after: float = 3.0,
+               disposition=_default_sigint):
+    """Start ``fullcar argv`` (SIGINT in the child set by ``disposition``), wait for
+    ``wait_for`` (a line on stdout, or ``".part"``: a temporary output file, i.e. in the middle
+    of a write) or else ``after`` seconds (past the import), send SIGINT; returns (exit code,
+    stderr lines)."""
     p = subprocess.Popen([FULLCAR, *argv, "--out", str(out)], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True, preexec_fn=disposition)
     try:
         if wait_for == ".part":
             t0 = time.monotonic()
@@ -79,7 +92,9 @@ def _interrupt(argv, out: Path, *, wait_for: str | None = None, after: float = 3
         _, err = p.communicate(timeout=120)
     finally:
         p.kill()
-    return p.returncode, err.strip().splitlines()
+    # on a cold compiled cache the run first says that it compiles (tests/test_cli.py)
+    return p.returncode, [ln for ln in err.strip().splitlines()
+                          if not ln.startswith("fullcar: compiling")]
 
 
 def _no_partial_files(out: Path, complete=()):
@@ -101,6 +116,25 @@ def test_sigint_exits_130_with_one_line_and_no_partial_file(tmp_path, argv, wait
     code, err = _interrupt(argv, out, wait_for=wait_for)
     assert code == 130 and err == ["fullcar: interrupted"], (code, err)
     _no_partial_files(out, complete)
+
+
+def test_an_ignored_sigint_stays_ignored(tmp_path):
+    """Started with SIGINT ignored (a background job of a non-interactive shell, nohup), fullcar
+    leaves it ignored, as Python does (docs/reliability.md): the interrupt does not stop it, a
+    SIGTERM does."""
+    p = subprocess.Popen([FULLCAR, "stability-map", "--grid", "151x151", "--out",
+                          str(tmp_path / "out")], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True, preexec_fn=_ignored_sigint)
+    try:
+        time.sleep(3.0)
+        assert p.poll() is None, "finished before the interrupt"
+        p.send_signal(signal.SIGINT)
+        time.sleep(1.5)
+        assert p.poll() is None, "an ignored SIGINT stopped the run"
+        p.terminate()
+        assert p.wait(timeout=60) == -signal.SIGTERM
+    finally:
+        p.kill()
 
 
 def test_interrupt_during_a_write_leaves_no_file(tmp_path):

@@ -66,6 +66,25 @@ def is_cold() -> bool:
     return not any(Path(root).rglob("loop.run_single-*.nbi"))
 
 
+_NOTICE: dict = {"hook": None}
+
+
+def set_compile_notice(hook) -> None:
+    """Have ``hook()`` called once, just before the first simulation of this process starts, if
+    the compiled loop is not cached yet (the command line's one-line notice); None: no notice."""
+    _NOTICE["hook"] = hook
+
+
+def compile_notice() -> None:
+    """Called by the simulation entry points after their inputs are checked: the notice of
+    :func:`set_compile_notice`, at most once per process, only on a cold cache."""
+    hook = _NOTICE["hook"]
+    if hook is not None:
+        _NOTICE["hook"] = None
+        if is_cold():
+            hook()
+
+
 def _prune(base: Path, keep: Path) -> None:
     """Remove ``base/numba-*`` folders other than ``keep`` not modified for STALE_DAYS."""
     if not base.is_dir():

@@ -349,13 +349,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _cold_notice() -> None:
-    """One line on stderr when this run will first compile the simulation kernels."""
+    """One line on stderr when this run's first simulation will compile the kernels (said when
+    it starts, after the inputs are checked, so a refused input still gets one line)."""
     from ._cache import COLD_START_S
-    from ._cache import is_cold
+    from ._cache import set_compile_notice
 
-    if is_cold():
-        print(f"fullcar: compiling the simulation kernels once for this installation (about "
-              f"{COLD_START_S} s on 2 cores; `fullcar warmup` does it ahead)", file=sys.stderr)
+    set_compile_notice(lambda: print(
+        f"fullcar: compiling the simulation kernels once for this installation (about "
+        f"{COLD_START_S} s on 2 cores; `fullcar warmup` does it ahead)", file=sys.stderr))
 
 
 def _cmd_warmup(args) -> int:
@@ -368,7 +369,8 @@ def _cmd_warmup(args) -> int:
 def main(argv=None) -> int:
     """Run the command line; exit codes: 0 done, 1 an experiment failed, 2 a refused input or
     file error (one line, no traceback), 3 a run stopped by an event, 130 interrupted (SIGINT,
-    one line; outputs are written atomically, so nothing partial is left)."""
+    one line; outputs are written atomically, so nothing partial is left). A SIGINT ignored at
+    start (a background job) stays ignored, as in Python (docs/reliability.md)."""
     try:
         args = build_parser().parse_args(argv)
         if getattr(args, "compiles", False):
@@ -380,6 +382,9 @@ def main(argv=None) -> int:
     except (FullcarError, ValueError, OSError) as e:
         print(f"fullcar: error: {e}", file=sys.stderr)
         return 2
+    finally:
+        if "fullcar._cache" in sys.modules:  # a notice not given stays with this command
+            sys.modules["fullcar._cache"].set_compile_notice(None)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .. import _cache
 from .._version import __version__
 from ..control import deterministic_preview
 from ..control import resolve_control
@@ -404,6 +405,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
                 raise InputError("simulate(): the AMC's deterministic preview needs one road "
                                  "for the whole batch; these maneuvers' roads differ (run them "
                                  "apart)")
+        _cache.compile_notice()
         run(CP)
         if deterministic:
             meta["preview_passes"] = deterministic_preview(
