@@ -43,8 +43,27 @@ def test_toml_integer_beyond_float_range_is_out_of_range(tmp_path):
 def test_spring_in_kn_per_m_is_refused_by_its_natural_frequency():
     """A 32.5 N/m spring (kN/m slip) would sit 109 m deflected: refused, naming the field."""
     with pytest.raises(fullcar.ParameterError,
-                       match=r"spring_front = 32.5 N/m gives a body natural frequency of 0.0478"):
+                       match=r"body natural frequency 0.0478 Hz at the front axle .* spring_front "
+                             r"= 32.5 N/m .* sprung_mass 1440 kg"):
         fullcar.vehicle("neutral", spring_front=32.5, spring_rear=32.5)
+
+
+@pytest.mark.parametrize(("fields", "named"), [
+    # tonnes typed for kg: the body frequency, which names the mass as well as the spring
+    ({"sprung_mass": 1.44}, ["sprung_mass 1.44 kg", "spring_front = ", "cg_to_front_axle = ",
+                             "cg_to_rear_axle = ", "track"]),
+    ({"unsprung_mass_rear": 0.04}, ["spring_rear = ", "tire_stiffness_rear = ",
+                                    "unsprung_mass_rear = 0.04 kg"]),
+    ({"tire_stiffness_front": 2000.0}, ["tire_radius = ", "tire_stiffness_front = 2000 N/m",
+                                        "unsprung_mass_front = ", "sprung_mass "]),
+])
+def test_a_plausibility_error_names_every_field_of_the_quantity(fields, named):
+    """Issue 29: a refused vehicle's message names each field that enters the implausible
+    quantity (body and wheel-hop frequencies, static tire deflection), with value and unit."""
+    with pytest.raises(fullcar.ParameterError) as e:
+        fullcar.vehicle("sedan", **fields)
+    for text in named:
+        assert text in str(e.value), (text, str(e.value))
 
 
 def test_absurd_tire_stiffness_refused_and_stiff_vehicle_refused_before_running(car):

@@ -282,18 +282,31 @@ class Vehicle(VehicleDerived):
                     f"c.g. (centre line {yc:g} m from it, from half_track_left - "
                     "half_track_right); allowed: track > |b - a|")
         for axle in ("front", "rear"):
-            defl = self.static_tire_deflection[0 if axle == "front" else 2]
+            i = 0 if axle == "front" else 2
+            defl = self.static_tire_deflection[i]
             if defl >= self.tire_radius:
                 raise ParameterError(
-                    f"vehicle '{self.name}': static {axle} tire deflection {defl:g} m exceeds the "
-                    f"tire radius {self.tire_radius:g} m; raise tire_stiffness_{axle}"
-                )
+                    f"{src}: static {axle} tire deflection {defl:g} m exceeds tire_radius = "
+                    f"{self.tire_radius:g} m: (sprung weight on the wheel {self._corner_load(i)} "
+                    f"+ unsprung_mass_{axle} = {self.unsprung_masses[i]:g} kg x g) / "
+                    f"tire_stiffness_{axle} = {self.tire_stiffnesses[i]:g} N/m; masses in kg, "
+                    "stiffnesses in N/m")
         self._check_frequencies(src)
+
+    def _corner_load(self, i: int) -> str:
+        """The sprung weight on corner i in words, with every field it comes from."""
+        share = self.static_sprung_share[i]
+        return (f"{share:.4g} N = sprung_mass {self.sprung_mass:g} kg x g x "
+                f"{share / (self.sprung_mass * self.gravity):.3f}, the corner's share by "
+                f"cg_to_front_axle = {self.cg_to_front_axle:g} m, cg_to_rear_axle = "
+                f"{self.cg_to_rear_axle:g} m and the {'front' if i < 2 else 'rear'} track "
+                f"{self.axle_tracks[0 if i < 2 else 1]:g} m")
 
     def _check_frequencies(self, src: str) -> None:
         """Refuse suspensions no car has: a body natural frequency sqrt(k_i / m_i) outside
         BODY_HZ (static deflection g / omega^2 between 0.6 mm and 1 m; a spring entered in kN/m
-        gives 0.05 Hz) and a wheel-hop frequency sqrt((k_i + k_ti) / m_ui) outside HOP_HZ."""
+        gives 0.05 Hz) and a wheel-hop frequency sqrt((k_i + k_ti) / m_ui) outside HOP_HZ. The
+        message names every field that enters the frequency, with its value and unit."""
         g = self.gravity
         defl = self.static_suspension_deflection
         hop = np.sqrt((self.springs + self.tire_stiffnesses) / self.unsprung_masses)
@@ -301,17 +314,21 @@ class Vehicle(VehicleDerived):
             f_body = math.sqrt(g / defl[i]) / (2 * math.pi)
             if not BODY_HZ[0] <= f_body <= BODY_HZ[1]:
                 raise ParameterError(
-                    f"{src}: spring_{axle} = {self.springs[i]:g} N/m gives a body natural "
-                    f"frequency of {f_body:.3g} Hz (static suspension deflection "
-                    f"{defl[i]:.3g} m); allowed [{BODY_HZ[0]:g}, {BODY_HZ[1]:g}] Hz. Springs are "
-                    "in N/m (32.5 kN/m = 32500)")
+                    f"{src}: body natural frequency {f_body:.3g} Hz at the {axle} axle is out of "
+                    f"range; allowed [{BODY_HZ[0]:g}, {BODY_HZ[1]:g}] Hz. It is sqrt(spring_"
+                    f"{axle} / m) / 2 pi with spring_{axle} = {self.springs[i]:g} N/m and the "
+                    f"corner's sprung weight m g = {self._corner_load(i)} (static suspension "
+                    f"deflection {defl[i]:.3g} m). Units: springs in N/m (32.5 kN/m = 32500), "
+                    "masses in kg (1.44 t = 1440)")
             f_hop = hop[i] / (2 * math.pi)
             if not HOP_HZ[0] <= f_hop <= HOP_HZ[1]:
                 raise ParameterError(
-                    f"{src}: {axle} wheel-hop frequency sqrt((spring + tire_stiffness) / "
-                    f"unsprung_mass) / 2 pi = {f_hop:.3g} Hz is out of range; allowed "
-                    f"[{HOP_HZ[0]:g}, {HOP_HZ[1]:g}] Hz (check tire_stiffness_{axle}, "
-                    f"unsprung_mass_{axle})")
+                    f"{src}: {axle} wheel-hop frequency {f_hop:.3g} Hz is out of range; allowed "
+                    f"[{HOP_HZ[0]:g}, {HOP_HZ[1]:g}] Hz. It is sqrt((spring_{axle} + "
+                    f"tire_stiffness_{axle}) / unsprung_mass_{axle}) / 2 pi with spring_{axle} "
+                    f"= {self.springs[i]:g} N/m, tire_stiffness_{axle} = "
+                    f"{self.tire_stiffnesses[i]:g} N/m, unsprung_mass_{axle} = "
+                    f"{self.unsprung_masses[i]:g} kg")
 
     # ------------------------------------------------------------------ I/O
     def to_dict(self) -> dict:
