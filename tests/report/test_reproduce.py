@@ -1,13 +1,6 @@
 """`fullcar reproduce`: the integrated controller, a reduced full run, metrics keys, the page."""
 
-import http.server
 import json
-import os
-import shutil
-import socketserver
-import subprocess
-import threading
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -141,20 +134,6 @@ def test_failed_experiment_is_reported(tmp_path, monkeypatch):
     assert "deliberate" in html and "presets" in html
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        p = shutil.which(name)
-        if p:
-            return p
-    if os.geteuid() == 0 and shutil.which("apt-get"):
-        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-        subprocess.run(["apt-get", "update", "-qq"], env=env, capture_output=True, timeout=600)
-        subprocess.run(["apt-get", "install", "-y", "-qq", "chromium"], env=env,
-                       capture_output=True, timeout=900)
-        return shutil.which("chromium")
-    return None
-
-
 CHECK = """<!DOCTYPE html><html><body><pre id="result">pending</pre>
 <iframe id="f" src="index.html" width="1200" height="800"></iframe>
 <script>
@@ -166,44 +145,32 @@ f.onload = () => {
     if (!imgs.every(i => i.complete)) { setTimeout(wait, 50); return; }
     const bad = imgs.filter(i => !(i.naturalWidth > 0)).map(i => i.src);
     const table = d.getElementById('metrics');
+    // a hole: a row of a figure grid with one figure and the space beside it empty
+    let holes = 0;
+    for (const g of d.querySelectorAll('.figs')) {
+      const box = g.getBoundingClientRect();
+      const rows = {};
+      for (const i of g.querySelectorAll('img')) {
+        const r = i.getBoundingClientRect();
+        (rows[Math.round(r.top)] = rows[Math.round(r.top)] || []).push(r);
+      }
+      for (const row of Object.values(rows)) {
+        if (row.length === 1 && row[0].right - box.left < 0.6 * box.width) holes++;
+      }
+    }
     document.getElementById('result').textContent = JSON.stringify({
-      n: imgs.length, bad: bad, metrics_rows: table ? table.rows.length : 0});
+      n: imgs.length, bad: bad, metrics_rows: table ? table.rows.length : 0, holes: holes});
   };
   wait();
 };
 </script></body></html>"""
 
 
-def test_report_in_headless_chromium(report):
-    exe = _chromium()
-    if exe is None:
-        pytest.skip("no Chromium and no way to install it (needs root and apt-get)")
-    (report / "_check.html").write_text(CHECK)
-
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def __init__(self, *a, **k):
-            super().__init__(*a, directory=str(report), **k)
-
-        def log_message(self, *a):
-            pass
-
-    with socketserver.TCPServer(("127.0.0.1", 0), Quiet) as srv:
-        port = srv.server_address[1]
-        th = threading.Thread(target=srv.serve_forever, daemon=True)
-        th.start()
-        try:
-            cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                   "--no-first-run", "--disable-background-networking",
-                   "--disable-component-update", "--disable-sync",
-                   f"--user-data-dir={Path(report) / '_chrome'}", "--virtual-time-budget=20000",
-                   "--dump-dom", f"http://127.0.0.1:{port}/_check.html"]
-            dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
-        finally:
-            srv.shutdown()
-    start = dom.index('<pre id="result">') + len('<pre id="result">')
-    result = json.loads(dom[start : dom.index("</pre>", start)])
+def test_report_in_headless_chromium(report, browser):
+    result = browser.check(report, CHECK)
     assert result["n"] >= 40 and result["bad"] == []
     assert result["metrics_rows"] > 10
+    assert result["holes"] == 0  # a lone last figure spans its row
 
 
 def test_comfort_and_ride_experiments_in_the_report(report):

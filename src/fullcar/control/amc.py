@@ -263,9 +263,7 @@ class AMC(BuiltinController):
         ``static`` = (x_s, x_t) static compressions to subtract (eqs. 88-89; zero on the linear
         plant); ``table`` (n, 8) the deterministic preview [w, theta_d, phi_d] per sample;
         ``feedforward`` (n, 6) that table already passed through :meth:`feedforward_table`;
-        ``once`` a :meth:`.builtin.PackContext.once` that shares the parts that do not depend on
-        the table between the runs of one composition.
-        """
+        ``once`` a :meth:`.builtin.PackContext.once` (the table-free parts shared by runs)."""
         if maneuver is not None and self.preview_time > maneuver.duration:
             raise InputError(f"AMC: preview_time = {self.preview_time:g} s is longer than the "
                              f"maneuver ({maneuver.duration:g} s)")

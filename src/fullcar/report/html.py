@@ -11,7 +11,7 @@ from .._version import __version__
 from ..fileio import write_text
 from .configs import MAIN
 
-_CSS = """
+CSS = """
 body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 h1{margin-bottom:.2em} section{border-top:1px solid #ccc;margin-top:2em;padding-top:1em}
 .verdict{display:inline-block;padding:.15em .6em;border-radius:.3em;font-weight:bold}
@@ -19,7 +19,10 @@ h1{margin-bottom:.2em} section{border-top:1px solid #ccc;margin-top:2em;padding-
 .failed{background:#f8d0d0}.measured{background:#dde8f8}
 table{border-collapse:collapse;margin:.8em 0}
 td,th{border:1px solid #bbb;padding:.3em .6em;text-align:left;font-size:.92em}
-.figs img{max-width:49%;margin:.2em 0;border:1px solid #eee} pre{background:#f6f6f6;padding:.6em}
+.figs{display:grid;grid-template-columns:1fr 1fr;gap:.4em;margin:.6em 0}
+.figs img{width:100%;border:1px solid #eee}
+.figs img:last-child:nth-child(odd){grid-column:1 / -1;width:60%;justify-self:center}
+pre{background:#f6f6f6;padding:.6em}
 .claim{font-style:italic} .yes{background:#d4f4d4} .no{background:#f8d0d0}
 """
 
@@ -39,7 +42,7 @@ def write_index(path, outcomes, *, wall_s: float, quick: bool) -> None:
     parts = [
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         "<title>fullcar: reproduction of thesis section 4</title>",
-        f"<style>{_CSS}</style></head><body>",
+        f"<style>{CSS}</style></head><body>",
         "<h1>fullcar reproduction report</h1>",
         f"<p>Integrated Effect of Attitude Motion Control and Electronic Stability Control based "
         f"on 14-DOF Nonlinear Full Vehicle Model: every experiment of section 4, regenerated. "
