@@ -279,7 +279,7 @@ def test_reader_accepts_what_real_files_contain(tmp_path):
     p.write_bytes(data)
     c, info = read_tir(p)
     np.testing.assert_array_equal(c, clean)
-    assert "SHAPE" in info["sections_unused"] and info["tyreside"] == "LEFT $ SIDE"
+    assert "SHAPE" in info["sections_unused"] and info["tyreside"] == "LEFT"
 
 
 @pytest.mark.parametrize("edit, match", [
@@ -308,9 +308,92 @@ def test_fittyp_62_is_read_as_61_with_a_warning(tmp_path):
     p = tmp_path / "t62.tir"
     text = SHIPPED.read_text().replace("FITTYP                   = 61", "FITTYP = 62")
     p.write_text(text.replace("[ALIGNING_COEFFICIENTS]", "[ALIGNING_COEFFICIENTS]\nQBZ6 = 0.1"))
-    with pytest.warns(UserWarning, match="FITTYP 62 read as MF 6.1; ignored MF 6.2 terms: QBZ6"):
+    with pytest.warns(UserWarning, match=r"read as MF 6.1 \(FITTYP 62\); ignored keys .*: QBZ6"):
         t = MagicFormula.from_tir(p)
     assert t.name == "mf61"
+
+
+def _tool_export(text: str) -> str:
+    """The shipped file as a fitting tool exports it (OptimumT-style, written here): values
+    padded after '=', an ADAMS header and model keys, TYRESIDE 'RIGHT', the parking-moment
+    scaling LMP, relaxation lengths, and [INERTIA], [STRUCTURAL], [CONTACT_PATCH] and
+    [TURNSLIP_COEFFICIENTS] sections."""
+    text = text.replace("FITTYP                   = 61", "FITTYP                   =    61")
+    text = text.replace("TYRESIDE                 = 'LEFT'", "TYRESIDE = 'RIGHT'\n"
+                        "PROPERTY_FILE_FORMAT =   'MF61'\nUSE_MODE  =  14\nVXLOW =   1")
+    text = text.replace("[SCALING_COEFFICIENTS]", "[SCALING_COEFFICIENTS]\nLMP      =     1.0")
+    text = text.replace("[LATERAL_COEFFICIENTS]",
+                        "[LATERAL_COEFFICIENTS]\nPTY1 =   2.1 $relaxation\nPTY2 =  2.4")
+    return text + ("[INERTIA]\nMASS       =   9.3\nIXX = 0.4\nIYY = 0.7\n"
+                   "[STRUCTURAL]\nLONGITUDINAL_STIFFNESS = 358066\nPCFX1 = 0.17\n"
+                   "[CONTACT_PATCH]\nQ_RA1 = 0.55\nQ_RB1 = 1.0\n"
+                   "[TURNSLIP_COEFFICIENTS]\nPDXP1 = 0.4\nPKYP1 = 1.0\n")
+
+
+def test_a_tool_export_of_fittyp_61_loads_with_one_warning_and_the_same_forces(tmp_path):
+    """Issue 29: a property file as tools export them (padding, tool keys, extra sections, LMP)
+    loads with one warning naming what is ignored, and its forces match the independent NumPy
+    evaluation to 1e-6 (the kernels' test above, on this file)."""
+    path = _write(tmp_path / "export.tir", _tool_export)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        tire = MagicFormula.from_tir(path)
+    msgs = [str(w.message) for w in caught]
+    assert len(msgs) == 1, msgs
+    for word in ("LMP", "PTY1", "PTY2", "[INERTIA]", "[STRUCTURAL]", "[CONTACT_PATCH]",
+                 "[TURNSLIP_COEFFICIENTS]"):
+        assert word in msgs[0], (word, msgs[0])
+    assert "[MDI_HEADER]" not in msgs[0]
+    c, info = read_tir(path)
+    assert info["tyreside"] == "RIGHT"
+    fz, kappa, alpha, gam = (a.ravel() for a in np.meshgrid(
+        [1500.0, 4000.0, 8000.0], np.linspace(-0.4, 0.4, 9), np.radians(np.linspace(-12, 12, 9)),
+        [0.0, 0.035], indexing="ij"))
+    ref = _ref(_keys(path), fz, kappa, np.tan(-alpha), gam)
+    got = dict(zip(("fx", "fy"), tire.forces(fz, kappa, alpha, gam), strict=True))
+    for k in ("fx", "fy"):
+        np.testing.assert_allclose(got[k], ref[k], rtol=1e-6,
+                                   atol=1e-9 * np.abs(ref[k]).max(), err_msg=k)
+    # a clean file of the same coefficients reads silently
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        MagicFormula.from_tir(_write(tmp_path / "clean.tir"))
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda t: t.replace("[SCALING_COEFFICIENTS]", "[SCALING_COEFFICIENTS]\nLMP ="),
+     r"\[SCALING_COEFFICIENTS\] expected KEY = value"),
+    (lambda t: t.replace("[SCALING_COEFFICIENTS]", "[SCALING_COEFFICIENTS]\nLSGKP = 'one'"),
+     r"\[SCALING_COEFFICIENTS\] LSGKP = 'one' must be a number"),
+    (lambda t: t.replace("TYRESIDE = 'RIGHT'", "TYRESIDE = 'MIDDLE'"),
+     r"bad\.tir:\d+: \[MODEL\] TYRESIDE = 'MIDDLE' unknown"),
+])
+def test_an_export_is_still_refused_where_it_is_malformed(tmp_path, edit, match):
+    p = tmp_path / "bad.tir"
+    p.write_text(edit(_tool_export(SHIPPED.read_text())))
+    with pytest.raises(InputError, match=match):
+        MagicFormula.from_tir(p)
+
+
+def test_tyreside_mirrors_the_tire_on_the_other_side(tmp_path):
+    """A file for the left side (TYRESIDE 'LEFT') with a conicity-like lateral shift: the right
+    corners use the mirrored tire, Fy_right(alpha) = -Fy_left(-alpha), so a symmetric car at
+    zero steer feels opposite shifts on its two sides and runs straight; the same file marked
+    'SYMMETRIC' pushes all four wheels one way and the car drifts."""
+    shift = {"LATERAL_COEFFICIENTS": {"PHY1": 0.004, "PVY1": 0.03}}
+    car = fullcar.vehicle("neutral")
+    man = M.straight(speed_kph=80, duration=2.0)
+    runs = {}
+    for side in ("LEFT", "SYMMETRIC"):
+        path = _write(tmp_path / f"{side}.tir", lambda t, side=side: t.replace(
+            "TYRESIDE                 = 'LEFT'", f"TYRESIDE = '{side}'"), extra=shift)
+        runs[side] = fullcar.simulate(car, man, tire=str(path))
+    left, sym = runs["LEFT"], runs["SYMMETRIC"]
+    assert abs(left["fy_fl"][0]) > 50.0  # the shift gives a side force at zero slip
+    np.testing.assert_allclose(left["fy_fr"][0], -left["fy_fl"][0], rtol=1e-9)
+    assert sym["fy_fr"][0] * sym["fy_fl"][0] > 0.0  # unmirrored: both push the same way
+    assert np.abs(left["v"]).max() < 1e-6 and np.abs(left["yaw_rate"]).max() < 1e-6
+    assert np.abs(sym["v"]).max() > 0.01  # crabs sideways at 4 cm/s
 
 
 CONTROLS = ["none", "esc", "esc-cv", "esc-tv", "amc", "esc+amc"]

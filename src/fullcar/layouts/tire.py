@@ -56,5 +56,7 @@ MF_COEFFS = Layout("Magic Formula 6.1 / 5.2 coefficient vector (the .tir file's 
                        scalar("version", "-", "61 (MF 6.1 equations) or 52 (MF 5.2)"),
                        *[scalar(k.lower(), "-", f"[{sec}] {k}") for sec, keys in
                          MF_SECTIONS.items() for k in keys if k != "FITTYP"],
+                       scalar("mirror", "-", "TYRESIDE: 1 the file is for the left side (the "
+                              "right corners use it mirrored), -1 for the right, 0 symmetric"),
                    ])
 MF_COEFFS.export(globals())

@@ -22,6 +22,7 @@ from ..layouts.plant import A_PHIX
 from ..layouts.plant import A_PHIY
 from ..layouts.plant import A_TORQUE
 from ..layouts.plant import N_FRONT
+from ..layouts.tire import MF_MIRROR
 from ..params.packed import P_CA
 from ..params.packed import P_CRR
 from ..params.packed import P_CT
@@ -35,6 +36,7 @@ from ..params.packed import P_VLOW
 from ..params.packed import P_XI
 from ..params.packed import P_YI
 from ..tires.kernels import TIRE_COMBINED
+from ..tires.kernels import TIRE_MF
 from ..tires.kernels import TIRE_PACEJKA
 from ..tires.kernels import combined_slope
 from ..tires.kernels import other_forces_slope
@@ -149,12 +151,27 @@ def corner_tires(tire, n, aux, p, tc, want):
                 aux[A_DFX + i] = dfx
         return
     for i in range(n):
-        slips = (aux[A_KAPPA + i], aux[A_ALPHA + i], aux[A_PHIX + i], aux[A_PHIY + i])
+        m = mirrored(tire, tc, p[P_YI + i])
+        slips = (aux[A_KAPPA + i], m * aux[A_ALPHA + i], aux[A_PHIX + i], m * aux[A_PHIY + i])
         fx, fy, dfx = other_forces_slope(tire, aux[A_FZ + i], p[P_FZS + i], slips, aux[A_MU + i],
                                          0.0, p[P_CT + i], p[P_CA + i], tc, want)
         aux[A_FX + i] = fx
-        aux[A_FY + i] = fy
+        aux[A_FY + i] = m * fy
         aux[A_DFX + i] = dfx
+
+
+@njit(cache=True, inline="always")
+def mirrored(tire, tc, y):
+    """-1.0 where a corner at lateral position y (m, left positive) uses its property file's tire
+    mirrored (a Magic Formula file for the other side of the car, TYRESIDE; docs/tires.md), else
+    1.0: the mirrored tire sees the slip angle and camber with their signs changed and gives Fy
+    (and Mx, Mz) with its sign changed, Fx and My unchanged."""
+    if tire != TIRE_MF:
+        return 1.0
+    side = tc[MF_MIRROR]  # 1: the file is for the left side, -1 for the right, 0 symmetric
+    if (side > 0.0 and y < 0.0) or (side < 0.0 and y > 0.0):
+        return -1.0
+    return 1.0
 
 
 @njit(cache=True, inline="always")

@@ -30,6 +30,23 @@ COEFFICIENT_SECTIONS = ("SCALING_COEFFICIENTS", "LONGITUDINAL_COEFFICIENTS",
                         "ROLLING_COEFFICIENTS", "ALIGNING_COEFFICIENTS")
 """Sections whose every key fullcar knows: an unknown key there is a typo or an unsupported
 term, refused (MF 6.2: warned and ignored)."""
+UNUSED_KEYS = {
+    "SCALING_COEFFICIENTS": ("LMP", "LSGKP", "LSGAL", "LGYR", "LCZ"),
+    "LONGITUDINAL_COEFFICIENTS": ("PTX1", "PTX2", "PTX3"),
+    "LATERAL_COEFFICIENTS": ("PTY1", "PTY2"),
+    "ALIGNING_COEFFICIENTS": ("QTZ1", "MBELT"),
+}
+"""Keys of MF 5.2 / 6.1 / 6.2 coefficient sections that fullcar's steady-state evaluation does not
+use: the relaxation lengths and their scalings (PTX, PTY, LSGKP, LSGAL), the gyroscopic term
+(QTZ1, MBELT, LGYR), the parking-moment and vertical-stiffness scalings (LMP, LCZ). Read, listed
+in the file's one warning, ignored."""
+METADATA_SECTIONS = ("MDI_HEADER", "UNITS", "SHAPE")
+"""Sections that describe the file (or the tire's cross-section), not its behaviour: ignored
+without a word. Any other section fullcar does not read ([INERTIA], [STRUCTURAL],
+[CONTACT_PATCH], [TURNSLIP_COEFFICIENTS], a tool's own, ...) is named in the warning."""
+SIDES = ("LEFT", "RIGHT", "SYMMETRIC")
+"""TYRESIDE values: the side of the vehicle the tire was measured for; on the other side the
+vehicle models use the mirrored tire (docs/tires.md). Missing: LEFT (MF-Tyre's default)."""
 REQUIRED_SECTIONS = ("MODEL", "DIMENSION", "VERTICAL", "LONGITUDINAL_COEFFICIENTS",
                      "LATERAL_COEFFICIENTS")
 REQUIRED_KEYS = ("FITTYP", "UNLOADED_RADIUS", "FNOMIN", "PCX1", "PDX1", "PKX1", "PCY1", "PDY1",
@@ -153,13 +170,13 @@ def read_tir(path) -> tuple[np.ndarray, dict]:
         for key, (v, ln) in data.get(sec, {}).items():
             if key == "_rows":
                 continue
+            if not isinstance(v, float):
+                raise InputError(f"{path}:{ln}: [{sec}] {key} = {v!r} must be a number")
             if where_of.get(key) != sec:
-                if fittyp == 62:
+                if fittyp == 62 or key in UNUSED_KEYS.get(sec, ()):
                     ignored.append(key)
                     continue
                 raise InputError(f"{path}:{ln}: [{sec}] unknown key {key} for FITTYP {fittyp}")
-            if not isinstance(v, float):
-                raise InputError(f"{path}:{ln}: [{sec}] {key} = {v!r} must be a number")
             values[key] = v
     for sec, key in (("DIMENSION", "UNLOADED_RADIUS"), ("VERTICAL", "FNOMIN"),
                      ("MODEL", "LONGVL"), ("OPERATING_CONDITIONS", "INFLPRES"),
@@ -176,20 +193,41 @@ def read_tir(path) -> tuple[np.ndarray, dict]:
         if not values[key] > lo:
             raise InputError(f"{path}:{data[where_of[key]][key][1]}: [{where_of[key]}] {key} = "
                              f"{values[key]:g} must be > 0")
-    if fittyp == 62 and ignored:
-        warnings.warn(f"{path}: FITTYP 62 read as MF 6.1; ignored MF 6.2 terms: "
-                      f"{', '.join(sorted(ignored))}", stacklevel=3)
+    side, mirror = _side(path, data)
+    unused = sorted(set(data) - set(MF_SECTIONS) - set(METADATA_SECTIONS))
+    if ignored or unused or fittyp == 62:
+        words = [f"read as MF {version / 10:.1f}" + (" (FITTYP 62)" if fittyp == 62 else "")]
+        if ignored:
+            words.append(f"ignored keys (not in fullcar's steady-state model): "
+                         f"{', '.join(sorted(ignored))}")
+        if unused:
+            words.append("ignored sections: " + ", ".join(f"[{u}]" for u in unused))
+        warnings.warn(f"{path}: " + "; ".join(words), stacklevel=3)
     vec = {"version": float(version)}
     for f in MF_COEFFS.fields[1:]:
         key = f.name.upper()
+        if key not in where_of:  # not a file key (the mirror code)
+            continue
         default = 1.0 if where_of[key] == "SCALING_COEFFICIENTS" else 0.0
         vec[f.name] = values.get(key, default)
     if "LONGVL" not in values:
         vec["longvl"] = LONGVL_DEFAULT
     if "INFLPRES" not in values:
         vec["inflpres"] = vec["nompres"]
-    side = data["MODEL"].get("TYRESIDE", ("LEFT", 0))[0]
+    vec["mirror"] = mirror
     info = {"file": str(path), "fittyp": fittyp, "equations": f"MF {version / 10:.1f}",
-            "tyreside": str(side).upper(), "ignored": sorted(ignored),
+            "tyreside": side, "ignored": sorted(ignored),
             "sections_unused": sorted(set(data) - set(MF_SECTIONS) - {"UNITS"})}
     return MF_COEFFS.pack(vec), info
+
+
+def _side(path: Path, data: dict) -> tuple[str, float]:
+    """TYRESIDE (its first word, upper case) and the mirror code of :data:`MF_COEFFS`: 1 the
+    file is for the left side (the right corners mirror it), -1 for the right, 0 symmetric."""
+    raw, ln = data["MODEL"].get("TYRESIDE", ("LEFT", 0))
+    words = str(raw).upper().split()
+    side = words[0] if words else ""
+    if side not in SIDES:
+        raise InputError(f"{path}:{ln}: [MODEL] TYRESIDE = {raw!r} unknown; allowed "
+                         f"{', '.join(repr(x) for x in SIDES)}")
+    return side, {"LEFT": 1.0, "RIGHT": -1.0, "SYMMETRIC": 0.0}[side]
