@@ -218,3 +218,23 @@ def test_the_bare_index_check_catches_one():
     tree = ast.parse("def f(x, cout, t_new):\n    a = x[13]\n    cout[O_TORQUE + 2] = 0\n"
                      "    b = t_new[:, 4:6]\n    c = x[XT + i]\n")
     assert len(_bare_indices(tree)) == 3
+
+
+def test_the_project_points_nowhere_outside_itself():
+    """Issue 29: no tracked file refers to the sibling reference folder (a clone elsewhere does
+    not have it): what the project relies on is written in its own docs."""
+    import subprocess
+
+    root = SRC.parents[1]
+    needle = ".." + "/shared"  # spelt apart so that this file does not match itself
+    files = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True,
+                           check=True).stdout.split()
+    hits = []
+    for name in files:
+        path = root / name
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):
+            continue
+        hits += [f"{name}:{i}" for i, line in enumerate(text.splitlines(), 1) if needle in line]
+    assert files and hits == [], hits
