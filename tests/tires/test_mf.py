@@ -185,7 +185,9 @@ def _ref(c, fz, kappa, a_s, gam):
 
 def _keys(path):
     from fullcar.layouts.tire import MF_COEFFS
-    c, _ = read_tir(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # what a file ignores is tested where it is named
+        c, _ = read_tir(path)
     return {f.name: c[i] for i, f in enumerate(MF_COEFFS.fields)}
 
 
@@ -277,7 +279,9 @@ def test_reader_accepts_what_real_files_contain(tmp_path):
     data = text.replace("\n", "\r\n").encode("latin-1") + "! 20 \xb0C\r\n".encode("latin-1")
     p = tmp_path / "messy.tir"
     p.write_bytes(data)
-    c, info = read_tir(p)
+    with pytest.warns(UserWarning,
+                      match=r"ignored sections: \[INERTIA\], \[VERTICAL_FORCE_RANGE\]"):
+        c, info = read_tir(p)
     np.testing.assert_array_equal(c, clean)
     assert "SHAPE" in info["sections_unused"] and info["tyreside"] == "LEFT"
 
@@ -344,7 +348,8 @@ def test_a_tool_export_of_fittyp_61_loads_with_one_warning_and_the_same_forces(t
                  "[TURNSLIP_COEFFICIENTS]"):
         assert word in msgs[0], (word, msgs[0])
     assert "[MDI_HEADER]" not in msgs[0]
-    c, info = read_tir(path)
+    with pytest.warns(UserWarning, match="ignored sections"):
+        c, info = read_tir(path)
     assert info["tyreside"] == "RIGHT"
     fz, kappa, alpha, gam = (a.ravel() for a in np.meshgrid(
         [1500.0, 4000.0, 8000.0], np.linspace(-0.4, 0.4, 9), np.radians(np.linspace(-12, 12, 9)),
