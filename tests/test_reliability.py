@@ -3,8 +3,6 @@ user now gives a named error, a stopping event or a correct run. One test per cl
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -216,7 +214,7 @@ def test_stability_map_grid_is_checked(car):
 def test_every_refusal_is_a_fullcar_error():
     assert issubclass(fullcar.ParameterError, FullcarError)
     assert issubclass(M.ManeuverError, InputError) and issubclass(InputError, ValueError)
-    assert issubclass(FileError, OSError) and math.isfinite(1.0)
+    assert issubclass(FileError, OSError) and issubclass(FileError, FullcarError)
 
 
 def test_docs_table_of_factory_bounds_matches_the_code():

@@ -35,9 +35,25 @@ give: docs/comfort.md)."""
 
 @pytest.mark.parametrize(("kind", "table"), [("Wk", TABLE_WK), ("Wd", TABLE_WD)])
 def test_weighting_filters_match_the_tabulated_values(kind, table):
+    """Each tabulated factor within its own rounding (three significant figures: half a unit of
+    the last digit, 0.004-0.033 dB for W_k) plus 0.005 dB: a 5 % error in any filter parameter
+    fails. W_d above 8 Hz: within 0.5 dB only; the transcription at hand departs from the
+    normative filter there by 0.03-0.42 dB, more than its rounding (docs/comfort.md)."""
     gain = C.weighting_gain(kind, F)
     err_db = 20 * np.log10(gain / table)
-    assert np.abs(err_db).max() < 0.5, dict(zip(F, err_db.round(2), strict=True))
+    tol = 20 * np.log10(1 + 0.0005 / table) + 0.005
+    if kind == "Wd":
+        tol = np.where(F > 8.0, 0.5, tol)
+    assert np.all(np.abs(err_db) <= tol), dict(zip(F, (err_db - tol).round(3), strict=True))
+
+
+@pytest.mark.parametrize("key", ["f1", "f3", "f4", "q4", "f5", "q5", "f6", "q6"])
+def test_a_5_percent_filter_parameter_error_leaves_the_wk_table(monkeypatch, key):
+    """The check above is sharp enough to see any W_k parameter 5 % off."""
+    wk = dict(C.WEIGHTINGS["Wk"], **{key: C.WEIGHTINGS["Wk"][key] * 1.05})
+    monkeypatch.setitem(C.WEIGHTINGS, "Wk", wk)
+    err_db = 20 * np.log10(C.weighting_gain("Wk", F) / TABLE_WK)
+    assert np.any(np.abs(err_db) > 20 * np.log10(1 + 0.0005 / TABLE_WK) + 0.005), key
 
 
 @pytest.mark.parametrize("kind", ["Wk", "Wd"])

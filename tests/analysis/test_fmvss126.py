@@ -322,3 +322,39 @@ def test_fishhook_profile_and_roll_rate_trigger(tmp_path):
     between = (r.result.time >= t_hold) & (r.result.time < t_c - 1e-9)
     assert p[between].min() > 1.5 and p[np.searchsorted(r.result.time, t_c)] <= 1.5
     assert INSIDE["ccw"] == ("fr", "rr")
+
+
+@pytest.mark.parametrize(("field", "limit", "criterion"), [
+    ("ratio_cos_1_00", 0.35, "stability_1_pass"), ("ratio_cos_1_75", 0.20, "stability_2_pass")])
+def test_the_lateral_stability_criteria_at_their_limits(field, limit, criterion):
+    """S5.2.1 / S5.2.2 (docs/procedures.md): a ratio at the limit passes, 0.1 % above it fails,
+    in either steering direction, whatever the other criteria say."""
+    from fullcar.procedures.swd import SWDMetrics
+    from fullcar.procedures.swd import judge_swd
+
+    for direction, sign in (("ccw", 1.0), ("cw", -1.0)):
+        for value, ok in ((limit, True), (limit * 0.999, True), (limit * 1.001, False)):
+            m = SWDMetrics(t_bos_s=1.0, t_cos_s=2.9, yaw_rate_peak_deg_s=30.0 * sign,
+                           ratio_cos_1_00=0.1, ratio_cos_1_75=0.05,
+                           lateral_displacement_m=2.5 * sign)
+            m = dataclasses.replace(m, **{field: value})
+            row = judge_swd(m, 100.0, 18.0, direction)
+            assert row[criterion] is ok and row["pass"] is ok, (direction, value)
+
+
+@pytest.mark.parametrize(("mass_class", "limit"), [("light", 1.83), ("heavy", 1.52)])
+def test_the_responsiveness_criterion_at_its_limit_and_where_it_applies(mass_class, limit):
+    """S5.3: |Y(BOS + 1.07 s)| >= 1.83 m (1.52 m above 3,500 kg) in the first lobe's direction,
+    judged only from 5 A: at the limit it passes, 1 mm short fails, the wrong way fails, and
+    below 5 A it does not count."""
+    from fullcar.procedures.swd import SWDMetrics
+    from fullcar.procedures.swd import judge_swd
+
+    a = 18.0
+    for direction, sign in (("ccw", 1.0), ("cw", -1.0)):
+        for y, amp, ok in ((limit, 5 * a, True), (limit - 0.001, 5 * a, False),
+                           (-limit * 1.5, 5 * a, False), (limit - 0.5, 5 * a - 0.1, True)):
+            m = SWDMetrics(1.0, 2.9, 30.0 * sign, 0.1, 0.05, y * sign)
+            row = judge_swd(m, amp, a, direction, mass_class)
+            assert row["responsiveness_pass"] is ok and row["pass"] is ok, (direction, y, amp)
+            assert row["responsiveness_applies"] is (amp >= 5 * a)

@@ -107,8 +107,9 @@ def test_law_sets_the_model_rate_to_the_reaching_law(oversteer):
 @pytest.mark.parametrize("k_esc", [5.0, 10.0])
 def test_reaching_rate_measured_from_the_surface_is_k_esc(oversteer, model, k_esc):
     """Driving straight at 60 km/h from a yaw rate of 0.1 rad/s (r_d = 0), the surface decays as
-    exp(-K_ESC t) (eq. 50): the rate fitted to log|s| over 0.02-0.25 s is K_ESC within 10 %, on
-    the design model's plant and on the 14-DOF one (a law with K off by 2x fails)."""
+    exp(-K_ESC t) (eq. 50): the rate fitted to log|s| over 0.02-0.25 s is K_ESC within 2 % on
+    the design model's plant (measured 0.2-0.9 %) and within 5 % on the 14-DOF one, which is not
+    the design model (measured 0.6-3.4 %): a law with K off by 8 % fails."""
     m = M.straight(speed_kph=60, duration=0.5)
     r = fullcar.simulate(oversteer, m, model=model, tire="pacejka", initial={"yaw_rate": 0.1},
                          control=[ESC(oversteer, "variable", k_esc=k_esc, slip_control=0.0)])
@@ -116,7 +117,7 @@ def test_reaching_rate_measured_from_the_surface_is_k_esc(oversteer, model, k_es
     s = r["sliding_surface"]
     k = (r.time > 0.02) & (r.time < 0.25)
     rate = -np.polyfit(r.time[k], np.log(np.abs(s[k])), 1)[0]
-    assert rate == pytest.approx(k_esc, rel=0.10)
+    assert rate == pytest.approx(k_esc, rel=0.02 if model == "7dof-h" else 0.05)
 
 
 def test_slip_control_keeps_braked_wheels_near_the_force_peak(oversteer):

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import fullcar
+from fullcar import maneuvers as M
 from fullcar.models.vertical7 import linear_matrices
 
 # thesis corner i (1 = fr, 2 = fl, 3 = rl, 4 = rr) -> fullcar index (fl, fr, rl, rr)
@@ -88,8 +89,12 @@ def test_matrices_match_appendix_c():
 
 
 def test_static_state_is_rest_and_road_pushes_wheel_up(neutral):
+    """The 7-DOF vertical model's states are deviations from the static equilibrium: on a flat
+    road with no actuator force it stays at rest (gravity is balanced by the static
+    compressions, not by a state), and a rising road pushes the wheel up."""
     A, B, D = linear_matrices(neutral)
-    assert np.allclose(A @ np.zeros(17), 0)
+    r = fullcar.simulate(neutral, M.straight(speed_kph=60, duration=2.0), model="7dof-v")
+    assert np.abs(r.states).max() < 1e-12
     x_dot = D @ np.array([0.1, 0, 0, 0, 0, 0])
     assert x_dot[9] == pytest.approx(0.1)  # z_t of fl grows when the road rises
     # after a short time the wheel accelerates upward
