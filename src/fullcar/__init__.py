@@ -24,11 +24,11 @@ from .errors import InputError  # noqa: E402
 from .sim import results as _results  # noqa: E402  (light: numpy and the layouts)
 
 
-def _plot_result(res, names=None, *, ax=None):
+def _plot_result(res, names=None, *, ax=None, label=None):
     """:meth:`SimResult.plot`: the plotting layer, imported when first asked for."""
     from .plotting import plot_signals
 
-    return plot_signals(res, names, ax=ax)
+    return plot_signals(res, names, ax=ax, label=label)
 
 
 def _load() -> None:

@@ -190,3 +190,35 @@ def _params_documented(fn):
                                 M.road_bump, M.split_friction, M.lane_change])
 def test_no_undocumented_arguments(fn):
     assert _params_documented(fn) == []
+
+
+def test_batch_result_stacks_tabulates_and_plots_every_run():
+    """Issue 30 item 4: a batch's signal stacked (runs, n) with NaN after a run stopped early,
+    a long-format table indexed by (run, time), the per-run metrics table, one axis with a line
+    per run; every unit from the signal table."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from fullcar.layouts.signals import UNITS
+
+    car = fullcar.vehicle("oversteer")
+    man = M.step_steer(speed_kph=80, steer_deg=8.0, duration=6.0)
+    b = fullcar.simulate(car, man, initial=[{}, {"yaw_rate": 1.5}, {"lateral_velocity": -6.0}])
+    sizes = [r.time.size for r in b]
+    assert len(set(sizes)) > 1 and not all(b.ok())  # runs of different lengths
+    s = b.stack("yaw_rate")
+    assert s.shape == (3, max(sizes))
+    for i, r in enumerate(b):
+        np.testing.assert_array_equal(s[i, : sizes[i]], r["yaw_rate"])
+        assert np.isnan(s[i, sizes[i]:]).all()
+    df = b.to_pandas()
+    assert len(df) == sum(sizes) and list(df.index.names) == ["run", "time"]
+    np.testing.assert_array_equal(df.loc[1]["roll"].to_numpy(), b[1]["roll"])
+    mt = b.to_pandas(metrics=True)
+    assert list(mt["ok"]) == list(b.ok()) and mt["event"].iloc[0].startswith("t = ")
+    assert mt["max_abs_roll"].iloc[1] == b[1].metrics["max_abs_roll"]
+    fig = b.plot("yaw_rate")
+    assert len(fig.axes) == 1 and len(fig.axes[0].lines) == 3
+    for model in ("14dof", "7dof-h", "7dof-v"):
+        r = fullcar.simulate(car, M.straight(60, 0.5), model=model)
+        assert r.units == {n: UNITS[n] for n in r.signals}

@@ -78,7 +78,7 @@ class SimResult:
     @property
     def units(self) -> dict[str, str]:
         """Unit of every signal."""
-        return {n: S.UNITS.get(n, "rad" if n.endswith("angle") else "") for n in self.signals}
+        return {n: S.UNITS[n] for n in self.signals}
 
     @property
     def ok(self) -> bool:
@@ -186,14 +186,61 @@ root installs it (:func:`set_plotter`) instead of this module importing it."""
 
 
 def set_plotter(fn) -> None:
-    """Install ``fn(result, names, ax=None) -> figure`` as the plotter of :meth:`SimResult.plot`."""
+    """Install ``fn(result, names, ax=None, label=None) -> figure`` as the plotter of
+    :meth:`SimResult.plot` and :meth:`BatchResult.plot`."""
     global _PLOTTER
     _PLOTTER = fn
 
 
 class BatchResult(list):
-    """A list of :class:`SimResult`, one per run of a batch, in input order."""
+    """A list of :class:`SimResult`, one per run of a batch, in input order, with the batch's
+    signals stacked (:meth:`stack`), a long-format table (:meth:`to_pandas`) and a plot of one
+    signal over every run (:meth:`plot`)."""
 
     def ok(self) -> np.ndarray:
         """Boolean array: which runs finished without an event."""
         return np.array([r.ok for r in self])
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times of the batch (the longest run's), s, shape (n,)."""
+        return max((r.time for r in self), key=len, default=np.empty(0))
+
+    def stack(self, name: str) -> np.ndarray:
+        """Signal ``name`` of every run, shape (runs, n) over :attr:`time` (unit in
+        ``self[0].units``); NaN after a run's last sample (a run stopped by an event)."""
+        for r in self:
+            r._need_history("stack()")
+        out = np.full((len(self), self.time.size), np.nan)
+        for i, r in enumerate(self):
+            y = r[name]
+            out[i, : y.size] = y
+        return out
+
+    def to_pandas(self, *, metrics: bool = False):
+        """Long format (requires pandas): one row per run and sample, indexed by (run, time),
+        a column per signal; ``metrics=True``: one row per run with its metrics, ``ok`` and the
+        stopping event (also for ``log='metrics'`` batches)."""
+        import pandas as pd
+
+        if metrics:
+            return pd.DataFrame([{**r.metrics, "ok": r.ok,
+                                  "event": str(r.events[0]) if r.events else ""} for r in self],
+                                index=pd.RangeIndex(len(self), name="run"))
+        for r in self:
+            r._need_history("to_pandas()")
+        return pd.concat([r.to_pandas() for r in self], keys=range(len(self)),
+                         names=["run", "time"])
+
+    def plot(self, name: str, *, ax=None):
+        """Signal ``name`` of every run on one axis (labelled by run index); returns the
+        figure."""
+        if _PLOTTER is None:  # pragma: no cover - set when the fullcar package is imported
+            raise RuntimeError("no plotter installed; use fullcar.plotting.plot_signals")
+        fig = None
+        for i, r in enumerate(self):
+            r._need_history("plot()")
+            r[name]
+            fig = _PLOTTER(r, [name], ax=ax, label=f"run {i}")
+            ax = fig.axes[0] if ax is None else ax
+        return fig
