@@ -238,3 +238,23 @@ def test_the_project_points_nowhere_outside_itself():
             continue
         hits += [f"{name}:{i}" for i, line in enumerate(text.splitlines(), 1) if needle in line]
     assert files and hits == [], hits
+
+
+PRIVATE_MODULES = {"_cache", "_jit", "_version"}
+"""The package's own private modules (imported as modules: ``from .. import _cache``)."""
+
+
+def test_no_module_imports_another_modules_private_name():
+    """Issue 30: what one module keeps private (a leading underscore) no other module imports;
+    a name two modules share is public where it is defined."""
+    bad = []
+    for path in SRC.rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.level > 0 or (
+                    node.module or "").startswith("fullcar")):
+                for alias in node.names:
+                    n = alias.name
+                    if n.startswith("_") and not n.startswith("__") and n not in PRIVATE_MODULES:
+                        bad.append(f"{path.relative_to(SRC)}:{node.lineno} imports {n}")
+    assert bad == [], bad

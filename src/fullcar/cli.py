@@ -11,12 +11,12 @@ import json
 import sys
 
 from .commands import CLIError
-from .commands import _cmd_fmu
-from .commands import _cmd_sweep
-from .commands import _cmd_test
-from .commands import _control
-from .commands import _prepare_out
-from .commands import _vehicle
+from .commands import cmd_fmu
+from .commands import cmd_sweep
+from .commands import cmd_test
+from .commands import control_arg
+from .commands import prepare_out
+from .commands import vehicle_arg
 from .errors import FullcarError
 from .fileio import write_text
 
@@ -51,7 +51,7 @@ def _cmd_list(args) -> int:
 def _cmd_plot(args) -> int:
     from .plotting import tire_figures
 
-    out = _prepare_out(args.out, args.force)
+    out = prepare_out(args.out, args.force)
     if args.what == "tires" and args.tire:
         from .plotting import tire_file_figures
         from .tires import MagicFormula
@@ -110,7 +110,7 @@ def _with_road(m, road: str, seed: int, vehicle_name):
     classes = [f"iso8608-{c}" for c in "ABCDEFGH"]
     if road not in classes:
         raise CLIError(f"unknown --road '{road}'; valid: {', '.join(classes)}")
-    car = _vehicle(vehicle_name, m.vehicle or "neutral")
+    car = vehicle_arg(vehicle_name, m.vehicle or "neutral")
     rr = M.rough_road(m.speed_kph, road[-1], m.duration, seed=seed, wheelbase=car.wheelbase,
                       track=car.track)
     tab = np.column_stack([np.interp(rr.time, m.time, m.table[:, j])
@@ -131,9 +131,9 @@ def _cmd_run(args) -> int:
         m = m.with_duration(args.duration)
     if args.road is not None:
         m = _with_road(m, args.road, args.road_seed, args.vehicle)
-    car = _vehicle(args.vehicle, m.vehicle or "neutral")
-    out = _prepare_out(args.out, args.force)
-    res = simulate(car, m, model=args.model, tire=args.tire, control=_control(args.control),
+    car = vehicle_arg(args.vehicle, m.vehicle or "neutral")
+    out = prepare_out(args.out, args.force)
+    res = simulate(car, m, model=args.model, tire=args.tire, control=control_arg(args.control),
                    dt=args.dt)
     cname = res.meta["control"] if args.control and ":" in args.control else args.control
     stem = f"{m.name}_{args.model}_{res.meta['tire']}_{cname or 'none'}"
@@ -178,7 +178,7 @@ def _cmd_reproduce(args) -> int:
                            f"{', '.join(EXPERIMENTS)}")
     from .progress import progress_bar
 
-    out = _prepare_out(args.out, args.force)
+    out = prepare_out(args.out, args.force)
     names = list(args.only or EXPERIMENTS)
     shown = progress_bar(len(names), "reproduce", enabled=False if args.quiet else None,
                          unit="experiment")
@@ -210,8 +210,8 @@ def _cmd_stability(args) -> int:
     from .analysis import stability_map
     from .plotting import plot_stability_map
 
-    out = _prepare_out(args.out, args.force)
-    car = _vehicle(args.vehicle, "oversteer")
+    out = prepare_out(args.out, args.force)
+    car = vehicle_arg(args.vehicle, "oversteer")
     crit = StabilityCriterion(time_limit=args.time_limit)
     control = None if args.control in (None, "none") else args.control
 
@@ -304,7 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", help="output folder (verdict.json, CSVs, figures, index.html)")
     s.add_argument("--force", action="store_true", help="overwrite files in --out")
     s.add_argument("--quiet", action="store_true", help="no progress bar or progress lines")
-    s.set_defaults(func=_cmd_test, compiles=True)
+    s.set_defaults(func=cmd_test, compiles=True)
 
     s = sub.add_parser("sweep", help="a parameter sweep or Monte-Carlo study from a spec file")
     s.add_argument("spec", help="the sweep spec, TOML (docs/sweeps.md)")
@@ -314,7 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--scheduler", help="a Dask scheduler address, tcp://host:8786")
     g.add_argument("--workers", type=int, help="start a local Dask cluster of N workers")
     s.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
-    s.set_defaults(func=_cmd_sweep, compiles=True)
+    s.set_defaults(func=cmd_sweep, compiles=True)
 
     s = sub.add_parser("fmu", help="export the vehicle as an FMI 2.0 co-simulation FMU")
     s.add_argument("--vehicle", help="preset name or .toml file (default: neutral)")
@@ -326,7 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--speed-kph", type=float, default=72.0, help="initial speed (a parameter)")
     s.add_argument("--out", required=True, help="the .fmu file to write")
     s.add_argument("--force", action="store_true", help="overwrite --out")
-    s.set_defaults(func=_cmd_fmu, compiles=True)
+    s.set_defaults(func=cmd_fmu, compiles=True)
 
     s = sub.add_parser("stability-map", help="phase-portrait stability test (section 4.5)")
     s.add_argument("--vehicle", help="preset name or .toml file (default: oversteer)")

@@ -14,7 +14,7 @@ class CLIError(FullcarError):
     """A user error: printed without a traceback, exit code 2."""
 
 
-def _control(spec):
+def control_arg(spec):
     """``--control``: None for none, a user controller for ``FILE.py:NAME`` or
     ``module:NAME`` (:func:`fullcar.control.protocol.load_controller`), else the name."""
     if spec in (None, "none"):
@@ -29,7 +29,7 @@ def _control(spec):
     return spec
 
 
-def _prepare_out(out: str, force: bool) -> Path:
+def prepare_out(out: str, force: bool) -> Path:
     if not out or not out.strip():
         raise CLIError("--out must name a folder")
     p = Path(out)
@@ -44,7 +44,7 @@ def _prepare_out(out: str, force: bool) -> Path:
     return p
 
 
-def _vehicle(name: str | None, default: str):
+def vehicle_arg(name: str | None, default: str):
     """The preset or file ``name`` (the ``default`` preset when the option is not given)."""
     from .params import vehicle
 
@@ -53,7 +53,7 @@ def _vehicle(name: str | None, default: str):
     return vehicle(default if name is None else name)
 
 
-def _cmd_sweep(args) -> int:
+def cmd_sweep(args) -> int:
     import numpy as np
 
     from .analysis.sweep import load_spec
@@ -61,7 +61,7 @@ def _cmd_sweep(args) -> int:
 
     kw = load_spec(args.spec)
     spec_params = set(kw["grid"]) if "grid" in kw else set(kw["samples"].columns)
-    out = _prepare_out(args.out, True)  # resumable: an existing folder is continued
+    out = prepare_out(args.out, True)  # resumable: an existing folder is continued
     client, cluster = None, None
     if args.scheduler or args.workers:
         try:
@@ -102,17 +102,17 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
-def _cmd_fmu(args) -> int:
+def cmd_fmu(args) -> int:
     from .fmu import export_fmu
 
-    car = _vehicle(args.vehicle, "neutral")
+    car = vehicle_arg(args.vehicle, "neutral")
     p = export_fmu(car, args.out, tire=args.tire, control=args.control,
                    speed_kph=args.speed_kph, overwrite=args.force)
     print(f"wrote {p} (FMI 2.0 co-simulation; the host needs Python with fullcar installed)")
     return 0
 
 
-def _cmd_test(args) -> int:
+def cmd_test(args) -> int:
     """Exit code 0 pass, 1 fail (2: a refused input, from main)."""
     from .procedures import PROCEDURES
 
@@ -125,9 +125,9 @@ def _cmd_test(args) -> int:
         raise CLIError("--out is required")
     from .report.procedure import write_procedure
 
-    out = _prepare_out(args.out, args.force)
-    car = _vehicle(args.vehicle, "neutral")
-    control = _control(args.control)
+    out = prepare_out(args.out, args.force)
+    car = vehicle_arg(args.vehicle, "neutral")
+    control = control_arg(args.control)
     if args.speed_kph is not None and args.name == "fmvss126":
         raise CLIError("--speed-kph: FMVSS 126 fixes its speed (80 km/h)")
     if args.speed_kph is not None and args.name.startswith("iso3888"):

@@ -67,7 +67,8 @@ class ManeuverTypeError(ManeuverError, InputTypeError):
     """A maneuver argument of the wrong type."""
 
 
-_ERR = (ManeuverError, ManeuverTypeError)
+ERR = (ManeuverError, ManeuverTypeError)
+"""The errors a maneuver's checks raise (value, type), for :class:`fullcar.errors.Bound`."""
 
 
 @dataclass(frozen=True)
@@ -91,13 +92,13 @@ class Maneuver:
     meta: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        t = np.ascontiguousarray(_floats("time", self.time))
-        tab = np.ascontiguousarray(_floats("table", self.table))
+        t = np.ascontiguousarray(float_array("time", self.time))
+        tab = np.ascontiguousarray(float_array("table", self.table))
         text_arg("name", self.name, "Maneuver")
         where = f"maneuver '{self.name}'"
-        object.__setattr__(self, "duration", DURATION.check("duration", self.duration, where, _ERR))
+        object.__setattr__(self, "duration", DURATION.check("duration", self.duration, where, ERR))
         for nm in ("speed", "lateral_velocity", "yaw_rate"):
-            object.__setattr__(self, nm, Bound().check(nm, getattr(self, nm), where, _ERR))
+            object.__setattr__(self, nm, Bound().check(nm, getattr(self, nm), where, ERR))
         if not (math.isfinite(self.speed) and 0.0 <= self.speed <= MAX_SPEED):
             raise ManeuverError(
                 f"maneuver '{self.name}': speed = {mps_to_kph(self.speed):g} km/h is out of range; "
@@ -115,7 +116,7 @@ class Maneuver:
             raise ManeuverError(
                 f"maneuver '{self.name}': table shape {tab.shape} != ({t.size}, {N_INPUT})"
             )
-        _check_time("time", t)
+        check_time("time", t)
         bad = ~np.isfinite(tab)
         if bad.any():
             r, c = np.argwhere(bad)[0]
@@ -144,20 +145,20 @@ class Maneuver:
 
     def with_duration(self, duration: float) -> Maneuver:
         """Same inputs over a new duration (s); the table is held beyond its last row."""
-        return replace(self, duration=DURATION.check("duration", duration, "with_duration()", _ERR))
+        return replace(self, duration=DURATION.check("duration", duration, "with_duration()", ERR))
 
     def with_initial(self, *, speed_kph: float | None = None, lateral_velocity: float | None = None,
                      yaw_rate: float | None = None) -> Maneuver:
         """Copy with new initial speed (km/h), lateral velocity (m/s) or yaw rate (rad/s)."""
         kw = {}
         if speed_kph is not None:
-            kw["speed"] = _speed(speed_kph)
+            kw["speed"] = checked_speed(speed_kph)
         if lateral_velocity is not None:
             kw["lateral_velocity"] = Bound(-50, 50, "m/s").check(
-                "lateral_velocity", lateral_velocity, "with_initial()", _ERR)
+                "lateral_velocity", lateral_velocity, "with_initial()", ERR)
         if yaw_rate is not None:
             kw["yaw_rate"] = Bound(-50, 50, "rad/s").check("yaw_rate", yaw_rate, "with_initial()",
-                                                             _ERR)
+                                                             ERR)
         return replace(self, **kw)
 
     def mirrored(self) -> Maneuver:
@@ -178,7 +179,7 @@ class Maneuver:
         return {n: np.interp(tt, self.time, self.table[:, j]) for j, n in enumerate(INPUT_NAMES)}
 
 
-def _check_time(name, t):
+def check_time(name, t):
     if not np.all(np.isfinite(t)):
         raise ManeuverError(f"{name}: contains NaN or infinite values")
     d = np.diff(t)
@@ -194,14 +195,14 @@ def _check_time(name, t):
         )
 
 
-def _empty(time: np.ndarray) -> np.ndarray:
+def empty_table(time: np.ndarray) -> np.ndarray:
     tab = np.zeros((time.size, N_INPUT))
     tab[:, IN_MU : IN_MU + N_CORNERS] = 1.0
     return tab
 
 
-def _speed(speed_kph: float) -> float:
-    return kph_to_mps(SPEED_KPH.check("speed_kph", speed_kph, errors=_ERR))
+def checked_speed(speed_kph: float) -> float:
+    return kph_to_mps(SPEED_KPH.check("speed_kph", speed_kph, errors=ERR))
 
 
 def _starts_before(fn: str, t_start: float, duration: float) -> None:
@@ -221,15 +222,15 @@ def _breakpoints(duration: float, *points: float) -> np.ndarray:
     return np.array(pts)
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, duration=DURATION)
+@validated(ERR, speed_kph=SPEED_KPH, duration=DURATION)
 def straight(speed_kph: float = 60.0, duration: float = 10.0) -> Maneuver:
     """No inputs: coast straight ahead from ``speed_kph`` (km/h) for ``duration`` (s)."""
     t = _breakpoints(duration)
-    return Maneuver("straight", float(duration), _speed(speed_kph), t, _empty(t),
+    return Maneuver("straight", float(duration), checked_speed(speed_kph), t, empty_table(t),
                     description=f"coast straight at {speed_kph:g} km/h")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, duration=DURATION,
+@validated(ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, duration=DURATION,
            rise_time=RISE_TIME)
 def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float = 0.5,
                duration: float = 8.0, rise_time: float = 0.1) -> Maneuver:
@@ -237,13 +238,13 @@ def step_steer(speed_kph: float = 60.0, steer_deg: float = 0.5, t_start: float =
     in ``rise_time`` s and held until ``duration`` s, from ``speed_kph`` (km/h)."""
     _starts_before("step_steer", t_start, duration)
     t = _breakpoints(duration, t_start, t_start + rise_time)
-    tab = _empty(t)
+    tab = empty_table(t)
     tab[:, IN_STEER] = np.interp(t, [t_start, t_start + rise_time], [0.0, math.radians(steer_deg)])
-    return Maneuver("step-steer", float(duration), _speed(speed_kph), t, tab,
+    return Maneuver("step-steer", float(duration), checked_speed(speed_kph), t, tab,
                     description=f"{steer_deg:g} deg step steer at {speed_kph:g} km/h")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, rate_deg_s=RATE_DEG_S, t_start=T_START, duration=DURATION,
+@validated(ERR, speed_kph=SPEED_KPH, rate_deg_s=RATE_DEG_S, t_start=T_START, duration=DURATION,
            max_deg=STEER_DEG)
 def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float = 0.5,
                duration: float = 10.0, max_deg: float = 10.0) -> Maneuver:
@@ -253,13 +254,13 @@ def ramp_steer(speed_kph: float = 80.0, rate_deg_s: float = 1.0, t_start: float 
     _starts_before("ramp_steer", t_start, duration)
     t_end = t_start + abs(max_deg / rate_deg_s)
     t = _breakpoints(duration, t_start, t_end)
-    tab = _empty(t)
+    tab = empty_table(t)
     tab[:, IN_STEER] = np.interp(t, [t_start, t_end], [0.0, math.radians(max_deg)])
-    return Maneuver("ramp-steer", float(duration), _speed(speed_kph), t, tab,
+    return Maneuver("ramp-steer", float(duration), checked_speed(speed_kph), t, tab,
                     description=f"steer ramp {rate_deg_s:g} deg/s to {max_deg:g} deg")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, frequency_hz=FREQUENCY_HZ,
+@validated(ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, frequency_hz=FREQUENCY_HZ,
            t_start=T_START, duration=DURATION, cycles=CYCLES)
 def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz: float = 0.5,
                t_start: float = 0.5, duration: float = 8.0,
@@ -273,13 +274,13 @@ def sine_steer(speed_kph: float = 80.0, amplitude_deg: float = 2.0, frequency_hz
     on = t >= t_start
     if cycles is not None:
         on &= ph <= 2 * math.pi * cycles
-    tab = _empty(t)
+    tab = empty_table(t)
     tab[:, IN_STEER] = np.where(on, math.radians(amplitude_deg) * np.sin(ph), 0.0)
-    return Maneuver("sine-steer", float(duration), _speed(speed_kph), t, tab,
+    return Maneuver("sine-steer", float(duration), checked_speed(speed_kph), t, tab,
                     description=f"{amplitude_deg:g} deg sine steer at {frequency_hz:g} Hz")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
+@validated(ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
            duration=DURATION)
 def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: float = 2.5,
                 t_start: float = 0.5, duration: float = 6.0) -> Maneuver:
@@ -289,7 +290,7 @@ def lane_change(speed_kph: float = 80.0, amplitude_deg: float = 2.0, period: flo
     return replace(m, name="lane-change", description=f"single lane change, {amplitude_deg:g} deg")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
+@validated(ERR, speed_kph=SPEED_KPH, amplitude_deg=STEER_DEG, period=PERIOD, t_start=T_START,
            duration=DURATION)
 def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 4.0,
            t_start: float = 0.5, duration: float = 8.0) -> Maneuver:
@@ -300,7 +301,7 @@ def s_turn(speed_kph: float = 50.0, amplitude_deg: float = 3.0, period: float = 
     return replace(m, name="s-turn", description=f"S-turn, {amplitude_deg:g} deg, {period:g} s")
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, ramp_time=RISE_TIME,
+@validated(ERR, speed_kph=SPEED_KPH, steer_deg=STEER_DEG, t_start=T_START, ramp_time=RISE_TIME,
            duration=DURATION)
 def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float = 0.5,
                  ramp_time: float = 1.0, duration: float = 6.0) -> Maneuver:
@@ -311,7 +312,7 @@ def steady_curve(speed_kph: float = 80.0, steer_deg: float = 2.0, t_start: float
                    description=f"steady curve, {steer_deg:g} deg at {speed_kph:g} km/h")
 
 
-@validated(_ERR, height=HEIGHT, t_start=T_START, length_s=RISE_TIME)
+@validated(ERR, height=HEIGHT, t_start=T_START, length_s=RISE_TIME)
 def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
               t_start: float = 1.0, length_s: float = 0.1) -> Maneuver:
     """Copy of ``maneuver`` with a triangular road bump of ``height`` (m) from ``t_start`` (s)
@@ -330,7 +331,7 @@ def road_bump(maneuver: Maneuver, corners=("fl", "fr"), height: float = 0.05,
     return replace(maneuver, time=t, table=tab, name=maneuver.name + "+bump")
 
 
-@validated(_ERR, mu_left=MU, mu_right=MU)
+@validated(ERR, mu_left=MU, mu_right=MU)
 def split_friction(maneuver: Maneuver, mu_left: float = 1.0, mu_right: float = 0.3) -> Maneuver:
     """Copy of ``maneuver`` on a split-friction surface: multipliers ``mu_left`` and
     ``mu_right`` for the left and right wheels."""
@@ -356,7 +357,7 @@ def _check_maneuver(fn: str, maneuver) -> None:
                              f"{type(maneuver).__name__}")
 
 
-def _floats(label: str, values) -> np.ndarray:
+def float_array(label: str, values) -> np.ndarray:
     """``values`` as a float array, or a ManeuverError naming ``label``."""
     try:
         return np.asarray(values, dtype=float)

@@ -26,12 +26,12 @@ from ..layouts.plant import IN_ROAD
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import RL
 from ..layouts.plant import RR
-from .core import _ERR
 from .core import DURATION
+from .core import ERR
 from .core import SPEED_KPH
 from .core import Maneuver
-from .core import _empty
-from .core import _speed
+from .core import checked_speed
+from .core import empty_table
 from .core import road_bump
 
 ISO8608_GD0 = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}
@@ -47,7 +47,7 @@ def _road_class(road_class, fn: str) -> str:
     try:
         return choice("road class", road_class, ISO8608_GD0, f"{fn}()")
     except InputError as e:
-        raise _ERR[0](str(e)) from None
+        raise ERR[0](str(e)) from None
 
 
 def iso8608_psd(road_class: str, n) -> np.ndarray:
@@ -56,7 +56,7 @@ def iso8608_psd(road_class: str, n) -> np.ndarray:
     return g0 * (np.asarray(n, dtype=float) / N0) ** -2.0
 
 
-@validated(_ERR, length=Bound(1, 1e5, "m"), n_min=Bound(0.001, 1, "cycles/m"),
+@validated(ERR, length=Bound(1, 1e5, "m"), n_min=Bound(0.001, 1, "cycles/m"),
            n_max=Bound(0.1, 50, "cycles/m"), track=Bound(0, 5, "m"),
            spacing=Bound(0.001, 1, "m", lo_open=True))
 def iso8608_profile(road_class: str = "C", *, length: float = 250.0, seed: int = 0,
@@ -68,7 +68,7 @@ def iso8608_profile(road_class: str = "C", *, length: float = 250.0, seed: int =
     ``seed`` makes it reproducible."""
     _road_class(road_class, "iso8608_profile")
     if n_max >= 0.5 / spacing:
-        raise _ERR[0](f"iso8608_profile(): n_max = {n_max:g} cycles/m must stay below the "
+        raise ERR[0](f"iso8608_profile(): n_max = {n_max:g} cycles/m must stay below the "
                       f"profile's Nyquist limit 1 / (2 spacing) = {0.5 / spacing:g} cycles/m")
     rng = np.random.default_rng(seed)
     npts = int(round(length / spacing))
@@ -91,7 +91,7 @@ def iso8608_profile(road_class: str = "C", *, length: float = 250.0, seed: int =
     return x, z_l, z_r
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, duration=DURATION, wheelbase=Bound(0.5, 10, "m"),
+@validated(ERR, speed_kph=SPEED_KPH, duration=DURATION, wheelbase=Bound(0.5, 10, "m"),
            track=Bound(0.5, 5, "m"))
 def rough_road(speed_kph: float = 80.0, road_class: str = "C", duration: float = 10.0, *,
                seed: int = 0, wheelbase: float = 2.5, track: float = 1.5) -> Maneuver:
@@ -102,15 +102,15 @@ def rough_road(speed_kph: float = 80.0, road_class: str = "C", duration: float =
     the rear wheels see the front's profile delayed, up to that constant: a static warp of a
     few mm)."""
     _road_class(road_class, "rough_road")
-    u = _speed(speed_kph)
+    u = checked_speed(speed_kph)
     if u <= 0:
-        raise _ERR[0]("rough_road(): speed_kph must be > 0 to travel over the road")
+        raise ERR[0]("rough_road(): speed_kph must be > 0 to travel over the road")
     length = u * duration + wheelbase + 1.0
     spacing = min(0.02, u * 0.0025)  # at least 2.5 ms of travel per sample
     x, zl, zr = iso8608_profile(road_class, length=max(length, 1.0), seed=seed,
                                 n_max=min(10.0, 0.45 / spacing), track=track, spacing=spacing)
     t = np.arange(0.0, duration + 1e-12, spacing / u)
-    tab = _empty(t)
+    tab = empty_table(t)
     front = u * t + wheelbase  # the front axle starts wheelbase into the profile
     for corner, z, off in ((FL, zl, 0.0), (FR, zr, 0.0), (RL, zl, wheelbase),
                            (RR, zr, wheelbase)):
@@ -125,5 +125,5 @@ def pothole(maneuver: Maneuver, corners=("fl",), depth: float = 0.05, t_start: f
             length_s: float = 0.05) -> Maneuver:
     """Copy of ``maneuver`` with a triangular pothole of ``depth`` (m, > 0) under ``corners``
     from ``t_start`` (s) lasting ``length_s`` (s): :func:`road_bump` with a negative height."""
-    Bound(0, 0.5, "m", lo_open=True).check("depth", depth, "pothole()", _ERR)
+    Bound(0, 0.5, "m", lo_open=True).check("depth", depth, "pothole()", ERR)
     return road_bump(maneuver, corners, -depth, t_start, length_s)

@@ -20,18 +20,18 @@ from ..layouts.plant import IN_ROAD
 from ..layouts.plant import IN_STEER
 from ..layouts.plant import IN_TORQUE
 from ..layouts.plant import N_CORNERS
-from .core import _ERR
+from .core import ERR
 from .core import MAX_DURATION
 from .core import SPEED_KPH
 from .core import Maneuver
 from .core import ManeuverError
-from .core import _check_time
-from .core import _empty
-from .core import _floats
-from .core import _speed
+from .core import check_time
+from .core import checked_speed
+from .core import empty_table
+from .core import float_array
 
 
-@validated(_ERR, speed_kph=SPEED_KPH, duration=Bound(0, MAX_DURATION, "s", lo_open=True,
+@validated(ERR, speed_kph=SPEED_KPH, duration=Bound(0, MAX_DURATION, "s", lo_open=True,
                                                optional=True))
 def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
                speed_kph: float = 60.0, duration: float | None = None,
@@ -42,14 +42,14 @@ def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
     rr order; initial ``speed_kph`` (km/h); ``duration`` (s, default the last time);
     ``name``."""
     text_arg("name", name, "from_table()")
-    t = _floats("time_s", time_s)
+    t = float_array("time_s", time_s)
     if t.ndim != 1 or t.size < 2:
         raise ManeuverError("time_s must be a 1-D array with at least 2 samples")
-    _check_time("time_s", t)
-    tab = _empty(t)
+    check_time("time_s", t)
+    tab = empty_table(t)
 
     def put(label, arr, col, width, scale=1.0):
-        a = _floats(label, arr)
+        a = float_array(label, arr)
         shape = (t.size,) if width == 1 else (t.size, N_CORNERS)
         if a.shape != shape:
             raise ManeuverError(f"{label} must have shape {shape}, got {a.shape}")
@@ -69,7 +69,8 @@ def from_table(time_s, steer_deg=None, *, torque_nm=None, road_m=None, mu=None,
     if mu is not None:
         put("mu", mu, IN_MU, N_CORNERS)
     dur = float(t[-1]) if duration is None else duration
-    return Maneuver(name, dur, _speed(speed_kph), t, tab, description=f"table maneuver '{name}'")
+    return Maneuver(name, dur, checked_speed(speed_kph), t, tab,
+                    description=f"table maneuver '{name}'")
 
 
 CSV_COLUMNS = (["time_s", "steer_deg"] + [f"torque_{c}_nm" for c in CORNERS]

@@ -60,7 +60,7 @@ def plot_signals(res, names=None, *, ax=None, label=None):
     return fig
 
 
-def _save(fig, path, dpi: int) -> None:
+def save_figure(fig, path, dpi: int) -> None:
     """Write ``fig`` to ``path`` atomically (format from the suffix, PNG by default)."""
     p = Path(path)
     fmt = p.suffix.lstrip(".").lower() or "png"
@@ -76,7 +76,7 @@ def save_signals(res, names, path, *, title: str = "") -> Path:
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    _save(fig, path, 100)
+    save_figure(fig, path, 100)
     return Path(path)
 
 
@@ -112,7 +112,7 @@ def compare(results: dict, names, *, title: str = "", refs: dict | None = None, 
         fig.suptitle(title)
     fig.tight_layout()
     if path is not None:
-        _save(fig, path, 110)
+        save_figure(fig, path, 110)
     return fig
 
 
@@ -138,7 +138,7 @@ def tire_figures(out_dir, *, vehicle=None, loads=(2000.0, 8000.0), overwrite: bo
         p = out / name
         if p.exists() and not overwrite:
             raise OutputExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
-        _save(fig, p, 110)
+        save_figure(fig, p, 110)
         paths.append(p)
 
     curves = (
@@ -202,7 +202,7 @@ def tire_file_figures(out_dir, tire, *, loads=None, overwrite: bool = False):
         if p.exists() and not overwrite:
             raise OutputExistsError(f"{p} exists; pass overwrite=True (--force) to replace it")
         fig.tight_layout()
-        _save(fig, p, 110)
+        save_figure(fig, p, 110)
         paths.append(p)
 
     for name, x, fn, xlabel, ylabel in (
@@ -264,7 +264,7 @@ def plot_stability_map(smap, path, *, title: str = ""):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    _save(fig, path, 110)
+    save_figure(fig, path, 110)
     return path
 
 
@@ -280,7 +280,7 @@ def bar_metrics(values: dict, path, *, title: str, ylabel: str):
     ax.set_title(title)
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
-    _save(fig, path, 110)
+    save_figure(fig, path, 110)
     return path
 
 
@@ -298,7 +298,7 @@ def procedure_figure(series: dict, path, xlabel: str, ylabel: str, title: str):
     if len(series) <= 8:
         ax.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path, 100)
+    save_figure(fig, path, 100)
     return path
 
 
@@ -320,7 +320,7 @@ def course_figure(lanes: list[dict], runs: dict, path, title: str):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path, 100)
+    save_figure(fig, path, 100)
     return path
 
 
@@ -347,6 +347,6 @@ def sweep_histograms(frame, metrics, out_dir, *, params=()):
         ax.grid(True, alpha=0.3)
         fig.tight_layout()
         p = out / f"hist_{m}.png"
-        _save(fig, p, 100)
+        save_figure(fig, p, 100)
         paths.append(p)
     return paths

@@ -12,10 +12,10 @@ _DIRECTIONS = {"ccw": ("o", "tab:blue", "counter-clockwise (left) first", 7),
 
 
 def _save(fig, path) -> None:
-    from . import _save as save
+    from . import save_figure
 
     fig.tight_layout()
-    save(fig, path, 100)
+    save_figure(fig, path, 100)
 
 
 def criterion_figure(rows: list[dict], key: str, limit: float, path, *, ylabel: str,

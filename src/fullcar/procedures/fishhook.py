@@ -22,7 +22,7 @@ from ..sim.runner import simulate
 from .fmvss126 import DT
 from .fmvss126 import LEAD_S
 from .fmvss126 import RunRecord
-from .fmvss126 import _road_wheel_table
+from .fmvss126 import road_wheel_table
 from .fmvss126 import sis_a
 from .fmvss126 import sis_runs
 from .swd import SIGN
@@ -55,7 +55,7 @@ def _runs(car, amp, cases, control, tire, t_counters) -> list:
     swas = [fishhook_profile(t, amp, d, tc) for (d, _), tc in zip(cases, t_counters,
                                                                   strict=True)]
     lim = Limits(liftoff_time=10.0)  # tip-up is judged here, a flying wheel does not stop it
-    res = simulate(car, [_road_wheel_table(t, swa, car.steering_ratio, None, v)
+    res = simulate(car, [road_wheel_table(t, swa, car.steering_ratio, None, v)
                          for swa, (_, v) in zip(swas, cases, strict=True)],
                    control=control, tire=tire, dt=DT, limits=lim)
     return [(r, swa[: r.time.size]) for r, swa in zip(res, swas, strict=True)]

@@ -47,7 +47,7 @@ class RunRecord:
     row: dict = field(default_factory=dict)
 
 
-def _road_wheel_table(t, swa_deg, ratio, torque=None, speed_kph=SPEED_KPH):
+def road_wheel_table(t, swa_deg, ratio, torque=None, speed_kph=SPEED_KPH):
     return M.from_table(t, swa_deg / ratio, torque_nm=torque, speed_kph=speed_kph)
 
 
@@ -93,7 +93,7 @@ def held_speed_runs(car: Vehicle, t, swas, control, tire, speed_kph: float, iter
     lim = min(car.max_drive_torque, car.max_brake_torque)
 
     def batch():
-        mans = [_road_wheel_table(t, swa, car.steering_ratio, q, speed_kph)
+        mans = [road_wheel_table(t, swa, car.steering_ratio, q, speed_kph)
                 for swa, q in zip(swas, tq, strict=True)]
         return simulate(car, mans, control=control, tire=tire, dt=DT)
 
@@ -145,7 +145,7 @@ def _swd_runs(car, cases, control, tire) -> list:
     km/h, one batch; [(result, swa)]."""
     t = np.arange(0.0, LEAD_S + T3 + 2.5, DT)
     swas = [swd_profile(t - LEAD_S, amp, direction) for amp, direction in cases]
-    res = simulate(car, [_road_wheel_table(t, swa, car.steering_ratio) for swa in swas],
+    res = simulate(car, [road_wheel_table(t, swa, car.steering_ratio) for swa in swas],
                    control=control, tire=tire, dt=DT)
     return [(r, swa[: r.time.size]) for r, swa in zip(res, swas, strict=True)]
 

@@ -104,7 +104,7 @@ def _vertical_rate(vehicle: Vehicle) -> float:
     return float(np.max(np.sqrt(ks / mu) + vehicle.dampers / mu))
 
 
-def _settings(vehicles, model: str, tire_code: int, tire_model, limits: Limits,
+def run_settings(vehicles, model: str, tire_code: int, tire_model, limits: Limits,
               dt: float) -> np.ndarray:
     """The run settings vector (``SET_*``): sample period, validity limits and the stiffness
     figures of the sub-step schedule (the largest over the batch's vehicles)."""
@@ -128,7 +128,7 @@ def max_stable_step(vehicle: Vehicle, *, model: str = "14dof", tire="pacejka",
     from |h lambda| <= 2.5 with lambda = lateral coefficient / max(speed, v_low) + hop (the
     wheel-spin modes are integrated exponentially and do not limit the step)."""
     name, code, tm = resolve_tire(tire)
-    st = _settings([linearized(vehicle, (name, code, tm))], model, code, tm, Limits(), 1.0)
+    st = run_settings([linearized(vehicle, (name, code, tm))], model, code, tm, Limits(), 1.0)
     return STABILITY_LIMIT / stiff_rate(MODELS[model], float(speed), float(slip_speed), st)
 
 
@@ -152,7 +152,7 @@ def _initial_wheels(model, x, p, ini) -> None:
             x[io + i] *= 1.0 / (1.0 - k) if k >= 0.0 else 1.0 + k
 
 
-def _initial_states(model, P, tcode, tc, maneuvers, inits) -> tuple[np.ndarray, list]:
+def initial_states(model, P, tcode, tc, maneuvers, inits) -> tuple[np.ndarray, list]:
     """Initial state per run (static equilibrium, the run's maneuver's or ``initial``'s speed,
     lateral velocity and yaw rate, free-rolling wheels unless ``omega_<corner>`` or
     ``kappa_<corner>`` is given) and the initial speeds."""
@@ -325,8 +325,8 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
               for v in {id(v): v for v in vehicles}.values()}
     P = np.stack([packed[id(v)] for v in vehicles])
     P[:, P_FRICTION] *= tm.mu
-    X0, speeds = _initial_states(model, P, tcode, tc, run_mans, inits)
-    settings = _settings(vehicles, model, tcode, tm, limits, dt)
+    X0, speeds = initial_states(model, P, tcode, tc, run_mans, inits)
+    settings = run_settings(vehicles, model, tcode, tm, limits, dt)
     check_schedule(settings, model, dt, slip_speed, limits)
     nsub = _check_substeps(substeps, dt, vehicles, speeds, model, tire, slip_speed)
     statics = ([(X0[b, XS : XS + N_CORNERS].copy(), X0[b, XT : XT + N_CORNERS].copy())

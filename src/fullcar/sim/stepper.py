@@ -42,8 +42,8 @@ from .loop import advance
 from .loop import new_memory
 from .loop import peek_row
 from .record import init_record
-from .runner import _initial_states
-from .runner import _settings
+from .runner import initial_states
+from .runner import run_settings
 
 FOREVER = 2**62
 """Sample count of an open-ended run (a co-simulation ends when its host stops)."""
@@ -102,9 +102,9 @@ class Stepper:
         initial = {} if initial is None else initial
         check_initial(initial)
         man = straight(speed_kph=speed * 3.6, duration=1.0)
-        (x0,), _ = _initial_states(model, packed[None], code, tm.coefficients, [man],
+        (x0,), _ = initial_states(model, packed[None], code, tm.coefficients, [man],
                                    [initial])
-        self._settings = _settings([vehicle], model, code, tm, limits, self.dt)
+        self._settings = run_settings([vehicle], model, code, tm, limits, self.dt)
         builtin, users = split_control(control)
         # the AMC measures from the static compressions (eqs. 88-89), as in simulate
         statics = ([(x0[XS : XS + N_CORNERS].copy(), x0[XT : XT + N_CORNERS].copy())]
