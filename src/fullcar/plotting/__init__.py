@@ -16,7 +16,8 @@ from matplotlib.figure import Figure
 from ..errors import OutputExistsError
 from ..fileio import atomic_path
 
-_DEG_SIGNALS = ("roll", "pitch", "yaw", "beta", "steer", "alpha", "roll_ref", "pitch_ref")
+_DEG_SIGNALS = ("roll", "pitch", "yaw", "beta", "steer", "alpha", "roll_ref", "pitch_ref",
+                "yaw_ref")
 _DEGS_SIGNALS = ("yaw_rate", "roll_rate", "pitch_rate", "yaw_rate_ref")
 
 

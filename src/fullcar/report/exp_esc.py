@@ -89,12 +89,12 @@ def exp_esc(out, quick: bool) -> Outcome:
     for k, r in main.items():
         ref = _own_reference(runs, MAIN, k, r)
         r.signals["yaw_rate_ref"] = ref
-        r.signals["yaw_ref_angle"] = integrate(r.time, ref)
+        r.signals["yaw_ref"] = integrate(r.time, ref)  # rad
     plots = [(17, ["steer"]), (18, ["speed"]), (19, ["yaw_rate"]), (20, ["yaw"]),
              (21, ["alpha_rr"]), (22, ["alpha_fr"]), (23, ["torque_cmd_rl"]),
              (24, ["torque_cmd_rr"]), (25, ["tire_defl_fl", "tire_defl_fr"])]
     figures(out, o, "esc", main, plots, "S-turn at 50 km/h, main configuration",
-            refs={"yaw_rate": "yaw_rate_ref", "yaw": "yaw_ref_angle"})
+            refs={"yaw_rate": "yaw_rate_ref", "yaw": "yaw_ref"})
     v0 = m.speed_kph
     o.metrics = {"esc_s_turn": met}
     loss, e = met["speed_loss_5s"], met["yaw_rate_rms_error_deg_s"]

@@ -77,8 +77,9 @@ class SimResult:
 
     @property
     def units(self) -> dict[str, str]:
-        """Unit of every signal."""
-        return {n: S.UNITS[n] for n in self.signals}
+        """Unit of every signal, from the signal table ("" for a signal added to
+        :attr:`signals` after the run, which the table does not know)."""
+        return {n: S.UNITS.get(n, "") for n in self.signals}
 
     @property
     def ok(self) -> bool:
