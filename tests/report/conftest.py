@@ -29,9 +29,29 @@ def _chromium():
     return None
 
 
+FRAME = """<!DOCTYPE html><html><body><pre id="result">pending</pre>
+<iframe id="f" src="index.html" width="1200" height="900"></iframe>
+<script>
+const f = document.getElementById('f');
+f.onload = () => {
+  const d = f.contentDocument;
+  const imgs = Array.from(d.images);
+  const wait = () => {
+    if (!imgs.every(i => i.complete)) { setTimeout(wait, 50); return; }
+    const measure = () => { MEASURE };
+    document.getElementById('result').textContent = JSON.stringify(measure());
+  };
+  wait();
+};
+</script></body></html>"""
+"""A page that loads ``index.html`` in a frame, waits for its images and writes what the
+JavaScript body MEASURE returns (it sees the frame's document ``d`` and its images ``imgs``)."""
+
+
 class Browser:
-    """``check(folder, page)``: the JSON a check page (its ``<pre id="result">``) computes in
-    ``folder``; ``screenshot(folder, png, size)``: ``folder/index.html`` rendered to ``png``."""
+    """``check(folder, measure)``: what the JavaScript ``measure`` (a function body over ``d``,
+    the page's document, and ``imgs``, its loaded images) returns for ``folder/index.html``, as
+    JSON; ``screenshot(folder, png, size)``: ``folder/index.html`` rendered to ``png``."""
 
     def __init__(self, exe: str):
         self.exe = exe
@@ -58,8 +78,8 @@ class Browser:
             finally:
                 srv.shutdown()
 
-    def check(self, folder: Path, page: str) -> dict:
-        (Path(folder) / "_check.html").write_text(page)
+    def check(self, folder: Path, measure: str) -> dict:
+        (Path(folder) / "_check.html").write_text(FRAME.replace("MEASURE", measure))
         dom = self._run(folder, ["--dump-dom"], "_check.html")
         start = dom.index('<pre id="result">') + len('<pre id="result">')
         return json.loads(dom[start : dom.index("</pre>", start)])

@@ -14,25 +14,14 @@ from fullcar.report.procedure import write_procedure
 FIGURES = ["fmvss126_ratio_1_00.png", "fmvss126_ratio_1_75.png", "fmvss126_displacement.png",
            "fmvss126_worst_run.png"]
 
-CHECK = """<!DOCTYPE html><html><body><pre id="result">pending</pre>
-<iframe id="f" src="index.html" width="1200" height="900"></iframe>
-<script>
-const f = document.getElementById('f');
-f.onload = () => {
-  const d = f.contentDocument;
-  const imgs = Array.from(d.images);
-  const wait = () => {
-    if (!imgs.every(i => i.complete)) { setTimeout(wait, 50); return; }
+CHECK = """
     const shown = imgs.filter(i => i.naturalWidth > 0 && i.getBoundingClientRect().width > 200)
                       .map(i => i.getAttribute('src'));
     const why = d.getElementById('why');
-    document.getElementById('result').textContent = JSON.stringify({
-      shown: shown, bad: imgs.filter(i => !(i.naturalWidth > 0)).length,
-      why: why ? why.textContent : ''});
-  };
-  wait();
-};
-</script></body></html>"""
+    return {shown: shown, bad: imgs.filter(i => !(i.naturalWidth > 0)).length,
+            why: why ? why.textContent : ''};
+"""
+"""What the page's browser check measures (Browser.check in tests/report/conftest.py)."""
 
 
 @pytest.fixture(scope="module")

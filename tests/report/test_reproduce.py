@@ -134,15 +134,7 @@ def test_failed_experiment_is_reported(tmp_path, monkeypatch):
     assert "deliberate" in html and "presets" in html
 
 
-CHECK = """<!DOCTYPE html><html><body><pre id="result">pending</pre>
-<iframe id="f" src="index.html" width="1200" height="800"></iframe>
-<script>
-const f = document.getElementById('f');
-f.onload = () => {
-  const d = f.contentDocument;
-  const imgs = Array.from(d.images);
-  const wait = () => {
-    if (!imgs.every(i => i.complete)) { setTimeout(wait, 50); return; }
+CHECK = """
     const bad = imgs.filter(i => !(i.naturalWidth > 0)).map(i => i.src);
     const table = d.getElementById('metrics');
     // a hole: a row of a figure grid with one figure and the space beside it empty
@@ -158,12 +150,9 @@ f.onload = () => {
         if (row.length === 1 && row[0].right - box.left < 0.6 * box.width) holes++;
       }
     }
-    document.getElementById('result').textContent = JSON.stringify({
-      n: imgs.length, bad: bad, metrics_rows: table ? table.rows.length : 0, holes: holes});
-  };
-  wait();
-};
-</script></body></html>"""
+    return {n: imgs.length, bad: bad, metrics_rows: table ? table.rows.length : 0, holes: holes};
+"""
+"""What the report's browser check measures (Browser.check in tests/report/conftest.py)."""
 
 
 def test_report_in_headless_chromium(report, browser):
