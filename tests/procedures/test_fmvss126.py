@@ -1,5 +1,6 @@
-"""Issue 15 (FMVSS 126 part): the sine-with-dwell metrics on analytic signals, the amplitude
-series, A from the SIS against the steady-state formula, and the procedure end to end."""
+"""FMVSS 126 (issue 15): the sine-with-dwell metrics on analytic signals, the amplitude series,
+A from the SIS against the steady-state formula, the criteria at their limits, and the procedure
+end to end."""
 
 from __future__ import annotations
 
@@ -33,12 +34,14 @@ def test_profile_timing_continuity_and_rate():
     assert np.all(swd_profile(t, a, "cw") == -swd_profile(t, a, "ccw"))
 
 
+
 def test_amplitude_series_examples():
     s20 = amplitude_series(20.0)
     assert s20[0] == 30.0 and s20[-2] == 260.0 and s20[-1] == 270.0 and len(s20) == 25
     s50 = amplitude_series(50.0)
     assert s50[:2] == [75.0, 100.0] and s50[-2:] == [275.0, 300.0]
     assert amplitude_series(46.2)[-1] == 300.0  # 6.5 A = 300.3 > 300
+
 
 
 @pytest.mark.parametrize("direction", ["ccw", "cw"])
@@ -69,6 +72,7 @@ def test_swd_metrics_on_analytic_signals(direction):
         m.ratio_cos_1_00 <= 0.35 and m.ratio_cos_1_75 <= 0.20 and a0 * 1.07**3 / 6 >= 1.83)
 
 
+
 @pytest.mark.parametrize("direction", ["ccw", "cw"])
 def test_a_run_without_a_second_peak_is_not_judged(direction):
     """A car that keeps yawing the first way after the steer reverses (a spin, or locked
@@ -93,6 +97,7 @@ def test_a_run_without_a_second_peak_is_not_judged(direction):
     assert m.yaw_rate_peak_deg_s == pytest.approx(-s * 8.0, rel=1e-2)
 
 
+
 def test_small_amplitude_zeroing_range_stays_before_the_steer():
     """At 23 deg the first lobe's rate (peak 102 deg/s) stays above 75 deg/s for under 200 ms;
     the zeroing range must still end before the steer (else BOS and COS are lost)."""
@@ -102,6 +107,7 @@ def test_small_amplitude_zeroing_range_stays_before_the_steer():
     m = process_swd(t, sw, yr, np.gradient(np.gradient(yr, t), t), "ccw")
     assert m.t_bos_s == pytest.approx(1.0 + math.asin(5 / 23.25) / S.OMEGA, abs=0.01)
     assert m.t_cos_s == pytest.approx(1.0 + S.T3, abs=0.02)  # the 10 Hz filter rounds the kink
+
 
 
 def test_swd_filters_leave_a_smooth_response_alone():
@@ -117,6 +123,7 @@ def test_swd_filters_leave_a_smooth_response_alone():
     assert filt.ratio_cos_1_00 == pytest.approx(raw.ratio_cos_1_00, abs=0.01)
 
 
+
 def _bicycle_lag(car, u: float) -> float:
     """Ramp-response lag (s) of a_y to the steer of the linear bicycle model (total mass and
     yaw inertia, axle stiffnesses 2 C_alpha): -H'(0) / H(0) of H(s) = C (sI - A)^-1 B + D."""
@@ -129,6 +136,7 @@ def _bicycle_lag(car, u: float) -> float:
     C = A[0] + np.array([0.0, u])
     ai = np.linalg.inv(A)
     return float((C @ ai @ ai @ B) / (-C @ ai @ B + B[0]))
+
 
 
 def test_sis_a_against_the_steady_state_formula_and_the_ramp_lag():
@@ -153,6 +161,7 @@ def test_sis_a_against_the_steady_state_formula_and_the_ramp_lag():
     assert np.abs(fast["u"][:n] * 3.6 - 80.0).max() < 0.1  # 80 +- 2 km/h required
 
 
+
 def test_sis_a_of_a_near_linear_car_is_the_steady_state_angle():
     """The acceptance line as written: a near-linear car, fixed linear tires ten times as stiff
     (260 kN/rad: a ramp lag of 0.018 s, so 13.5 deg/s x lag is 2 % of A), at the regulation's
@@ -166,6 +175,7 @@ def test_sis_a_of_a_near_linear_car_is_the_steady_state_angle():
     assert 13.5 * _bicycle_lag(car, v) < 0.02 * steady
     r, swa = sis_run(car, "ccw", None, "linear-fixed", 0.4, 8)
     assert sis_a(r, swa, car.gravity)["A_deg"] == pytest.approx(steady, rel=0.03)
+
 
 
 def test_fmvss126_end_to_end_from_the_command_line(tmp_path, capsys):
@@ -191,138 +201,6 @@ def test_fmvss126_end_to_end_from_the_command_line(tmp_path, capsys):
     assert main(["test", "iso9999", "--out", str(tmp_path / "x")]) == 2
 
 
-@pytest.mark.parametrize("preset", ["neutral", "oversteer", "understeer"])
-def test_iso4138_understeer_gradient_matches_the_linear_value(preset):
-    """ISO 4138 constant speed (50 km/h: below the 77 km/h critical speed of the oversteering
-    'understeer' set), fixed linear tires: the understeer gradient in the linear range (1-3
-    m/s^2) is the bicycle model's K_us within 5 % (the neutral set's K_us = 0: within 5 % of
-    the other presets' |K_us|), in both directions."""
-    from fullcar.procedures import iso4138
-
-    car = fullcar.vehicle(preset)
-    v = iso4138(car, tire="linear-fixed", speed_kph=50.0)
-    k = car.understeer_gradient_deg_per_g
-    tol = 0.05 * (abs(k) if abs(k) > 0.5 else 3.113)
-    for run in v["runs"]:
-        assert run["understeer_gradient_deg_per_g"] == pytest.approx(k, abs=tol), run
-        assert run["speed_error_kph"] < 0.5
-        assert run["roll_gradient_deg_per_mps2"] > 0
-    assert v["note"] == ""
-
-
-def test_iso4138_from_the_command_line_warns_above_the_critical_speed(tmp_path, capsys):
-    out = tmp_path / "i"
-    assert main(["test", "iso4138", "--vehicle", "understeer", "--speed-kph", "100",
-                 "--tire", "linear-fixed", "--out", str(out)]) == 0
-    v = json.loads((out / "verdict.json").read_text())
-    assert "above the linear critical speed 77 km/h" in v["note"]
-    assert "critical speed" in capsys.readouterr().err
-    assert (out / "iso4138_swa_ay.png").is_file() and (out / "iso4138_ccw.csv").is_file()
-    assert main(["test", "fmvss126", "--speed-kph", "90", "--out", str(tmp_path / "f")]) == 2
-
-
-def test_iso7401_step_metrics_on_analytic_responses():
-    """First order: T90 = tau ln 10 and no overshoot; second order: overshoot
-    exp(-zeta pi / sqrt(1 - zeta^2)) at the peak time pi / omega_d (times from t0, the steer's
-    50 % point)."""
-    from fullcar.procedures.iso7401 import step_metrics
-
-    t = np.arange(0, 12.0, 0.0005)
-    steer = np.clip((t - 1.0) / 0.05, 0, 1) * 30.0
-    t0 = 1.025
-    tau = 0.3
-    x1 = np.where(t > t0, 1.0 - np.exp(-(t - t0) / tau), 0.0)
-    m1 = step_metrics(t, x1, steer)
-    assert m1["t0_s"] == pytest.approx(t0, abs=1e-6)
-    assert m1["response_time_s"] == pytest.approx(tau * math.log(10), abs=1e-3)
-    assert m1["overshoot"] == pytest.approx(0.0, abs=1e-4)
-    zeta, wn = 0.4, 8.0
-    wd = wn * math.sqrt(1 - zeta**2)
-    tt = np.clip(t - t0, 0, None)
-    x2 = 2.0 * (1 - np.exp(-zeta * wn * tt) * (np.cos(wd * tt)
-                                              + zeta / math.sqrt(1 - zeta**2) * np.sin(wd * tt)))
-    m2 = step_metrics(t, x2, steer)
-    assert m2["overshoot"] == pytest.approx(math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2)),
-                                            abs=1e-3)
-    assert m2["peak_response_time_s"] == pytest.approx(math.pi / wd, abs=1e-3)
-
-
-def test_frequency_response_estimator_on_a_known_system():
-    """Welch H = G_uy / G_uu of a known second-order system driven by the random steer: gain
-    and phase at 1 Hz within 2 % and 2 deg of the transfer function (a second method)."""
-    from scipy import signal as sps
-
-    from fullcar.procedures.iso7401 import frequency_response
-    from fullcar.procedures.iso7401 import random_steer
-
-    t = np.arange(0, 300.0, 0.005)
-    u = random_steer(t, 10.0, seed=3)
-    sys_ = sps.lti([2.0 * 9.0], [1.0, 2 * 0.5 * 3.0, 9.0])
-    _, y, _ = sps.lsim(sys_, u, t)
-    f, h, coh = frequency_response(t[400:], u[400:], y[400:], 4000)
-    _, want = sps.freqresp(sys_, [2 * np.pi * 1.0])
-    i = int(np.argmin(np.abs(f - 1.0)))
-    assert abs(h[i]) == pytest.approx(abs(want[0]), rel=0.02)
-    assert np.degrees(np.angle(h[i])) == pytest.approx(np.degrees(np.angle(want[0])), abs=2.0)
-    assert coh[(f > 0.1) & (f < 2)].min() > 0.95
-
-
-def test_iso7401_on_a_preset_agrees_with_itself_and_the_bicycle_model(tmp_path):
-    """The step's steady yaw-rate gain equals the random input's low-frequency gain within 3 %;
-    a_y,ss is 4 m/s^2; on fixed linear tires the gain is the bicycle model's v / (i_s (L + K_us
-    v^2)) within 5 %; the CLI writes the verdict."""
-    car = fullcar.vehicle("oversteer")
-    out = tmp_path / "s"
-    assert main(["test", "iso7401", "--vehicle", "oversteer", "--tire", "linear-fixed",
-                 "--out", str(out)]) == 0
-    v = json.loads((out / "verdict.json").read_text())
-    step = v["runs"][0]
-    fr = v["frequency_response"]
-    assert step["yaw_rate_gain_per_s"] == pytest.approx(fr["yaw_rate_gain_low_per_s"], rel=0.03)
-    assert step["ay_gain_mps2_per_deg"] * step["amplitude_deg"] == pytest.approx(4.0, rel=0.05)
-    u = 80 / 3.6
-    want = u / (car.steering_ratio * (car.wheelbase + car.understeer_gradient * u**2))
-    assert step["yaw_rate_gain_per_s"] == pytest.approx(want, rel=0.05)
-    assert v["runs"][1]["yaw_rate_gain_per_s"] == pytest.approx(step["yaw_rate_gain_per_s"],
-                                                               rel=1e-6)
-    assert fr["coherence_min_0_1_to_2hz"] > 0.9 and (out / "iso7401_step_yaw_rate.png").is_file()
-
-
-def test_fishhook_profile_and_roll_rate_trigger(tmp_path):
-    """The profile ramps at 720 deg/s to s 6.5 A, counter-steers at the trigger, holds 3 s and
-    returns; in each run the counter-steer starts at the first sample after the first ramp at
-    which |body roll rate| <= 1.5 deg/s (the closed-loop dwell, found on a probe run, holds on
-    the final run too); tip-up is both inside wheels 50.8 mm up at once."""
-    from fullcar.procedures import fishhook
-    from fullcar.procedures.fishhook import INSIDE
-    from fullcar.procedures.fishhook import fishhook_profile
-
-    t = np.arange(0, 8.0, 0.001)
-    sw = fishhook_profile(t, 144.0, "cw", 2.0)
-    assert np.abs(np.diff(sw)).max() / 1e-3 == pytest.approx(720.0, rel=1e-6)
-    assert sw[np.searchsorted(t, 1.5)] == pytest.approx(-144.0)
-    assert sw[np.searchsorted(t, 2.0 + 0.4 + 2.9)] == pytest.approx(144.0)
-    assert sw[-1] == 0.0
-    out = tmp_path / "f"
-    code = main(["test", "fishhook", "--vehicle", "neutral", "--out", str(out)])
-    v = json.loads((out / "verdict.json").read_text())
-    assert code == (0 if v["pass"] else 1)
-    for row in v["runs"]:
-        csv = np.loadtxt(out / f"fishhook_{row['direction']}_{row['speed_kph']:.0f}.csv",
-                         delimiter=",", skiprows=1)
-        assert not row["dwell_timed_out"] and 0.1 < row["dwell_s"] < 1.0
-        assert row["tip_up"] == (row["inside_lift_max_m"] >= 0.0508 or "roll_limit" in
-                                 row["event"])
-        assert np.abs(csv[:, 1]).max() == pytest.approx(6.5 * v["A_deg"], rel=1e-9)
-    car = fullcar.vehicle("neutral")
-    r = fishhook(car)["_runs"][0]
-    t_hold = 1.0 + r.row["amplitude_deg"] / 720.0
-    t_c = t_hold + r.row["dwell_s"]
-    p = np.abs(np.degrees(r.result["roll_rate_body"]))
-    between = (r.result.time >= t_hold) & (r.result.time < t_c - 1e-9)
-    assert p[between].min() > 1.5 and p[np.searchsorted(r.result.time, t_c)] <= 1.5
-    assert INSIDE["ccw"] == ("fr", "rr")
-
 
 @pytest.mark.parametrize(("field", "limit", "criterion"), [
     ("ratio_cos_1_00", 0.35, "stability_1_pass"), ("ratio_cos_1_75", 0.20, "stability_2_pass")])
@@ -342,6 +220,7 @@ def test_the_lateral_stability_criteria_at_their_limits(field, limit, criterion)
             assert row[criterion] is ok and row["pass"] is ok, (direction, value)
 
 
+
 @pytest.mark.parametrize(("mass_class", "limit"), [("light", 1.83), ("heavy", 1.52)])
 def test_the_responsiveness_criterion_at_its_limit_and_where_it_applies(mass_class, limit):
     """S5.3: |Y(BOS + 1.07 s)| >= 1.83 m (1.52 m above 3,500 kg) in the first lobe's direction,
@@ -358,3 +237,4 @@ def test_the_responsiveness_criterion_at_its_limit_and_where_it_applies(mass_cla
             row = judge_swd(m, amp, a, direction, mass_class)
             assert row["responsiveness_pass"] is ok and row["pass"] is ok, (direction, y, amp)
             assert row["responsiveness_applies"] is (amp >= 5 * a)
+
