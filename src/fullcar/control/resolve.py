@@ -49,7 +49,7 @@ SLOTS = ("esc", "amc", "driver")
 table, then its block, whose ``CD_PATH_AT`` says where the path starts; docs/drivers.md)."""
 
 
-def _controllers_for(control, vehicle):
+def controllers_for(control, vehicle):
     """List of controller objects for a name, an object or a list of them."""
     items = control if isinstance(control, (list, tuple)) else [control]
     out = []
@@ -89,7 +89,7 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
     for v in vehicles:
         # one set of controller objects (and so one design) per distinct vehicle
         if id(v) not in by_vehicle:
-            by_vehicle[id(v)] = _checked(_controllers_for(control, v), model)
+            by_vehicle[id(v)] = _checked(controllers_for(control, v), model)
     ff: list = [None] * nb
     if tables is not None:
         # batch feed-forwards (the deterministic preview's), one call per controller object
@@ -161,5 +161,5 @@ def written_by(control, vehicle) -> dict:
     declarations), for the check that a user controller writes none of them."""
     if control is None or control == "none":
         return {}
-    return {w: c.kind for c in _controllers_for(control, vehicle) if hasattr(c, "writes")
+    return {w: c.kind for c in controllers_for(control, vehicle) if hasattr(c, "writes")
             for w in c.writes}

@@ -166,3 +166,8 @@ def check_schedule(settings, model, dt, slip_speed, limits) -> None:
             f"m/s^2 over v_low = {slip_speed:g} m/s) needs {n:,} RK4 steps per {dt:g} s sample; "
             f"allowed up to {limits.max_substeps:,} (Limits.max_substeps): check the vehicle's "
             "tire_stiffness, spring, damper and unsprung_mass fields")
+
+
+def distinct(vehicles) -> list:
+    """Each distinct vehicle object of a batch once, in order (what is computed per vehicle)."""
+    return list({id(v): v for v in vehicles}.values())

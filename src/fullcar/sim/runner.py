@@ -56,6 +56,7 @@ from .checks import check_budget
 from .checks import check_initial
 from .checks import check_schedule
 from .checks import check_torques
+from .checks import distinct
 from .checks import log_decimation
 from .expstep import stiff_rate
 from .inputs import road_velocity_samples
@@ -108,7 +109,7 @@ def run_settings(vehicles, model: str, tire_code: int, tire_model, limits: Limit
               dt: float) -> np.ndarray:
     """The run settings vector (``SET_*``): sample period, validity limits and the stiffness
     figures of the sub-step schedule (the largest over the batch's vehicles)."""
-    vehicles = list({id(v): v for v in vehicles}.values())  # each distinct vehicle once
+    vehicles = distinct(vehicles)
     return LR.RUN_SETTINGS.pack({
         "dt": float(dt), "roll": limits.roll, "pitch": limits.pitch,
         "liftoff_time": limits.liftoff_time, "wheel_speed": limits.wheel_speed,
@@ -321,8 +322,7 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
     tc = tm.coefficients
     nout = int(round(maneuver.duration / dt)) + 1
     check_budget(nb, nout, dec, model, control, limits)
-    packed = {id(v): pack_vehicle(v, slip_speed)  # once per vehicle object
-              for v in {id(v): v for v in vehicles}.values()}
+    packed = {id(v): pack_vehicle(v, slip_speed) for v in distinct(vehicles)}
     P = np.stack([packed[id(v)] for v in vehicles])
     P[:, P_FRICTION] *= tm.mu
     X0, speeds = initial_states(model, P, tcode, tc, run_mans, inits)

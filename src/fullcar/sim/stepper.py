@@ -7,13 +7,14 @@ reproduces ``simulate`` bit for bit."""
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
-from ..control import AMC
-from ..control import ConstrainedAMC
 from ..control import resolve_control
 from ..control.protocol import bind_controllers
 from ..control.protocol import split_control
+from ..control.resolve import controllers_for
 from ..control.resolve import written_by
 from ..errors import Bound
 from ..errors import InputError
@@ -50,24 +51,21 @@ FOREVER = 2**62
 
 
 def _controller(control, vehicle):
-    """The controllers of a name for a stepped run: the AMC's deterministic preview needs the
-    whole maneuver in advance, so an AMC named here (``amc``, ``amc-lq``, ``amc-thesis``, as
-    :func:`fullcar.simulate` reads them) previews by the rate of change instead."""
+    """The controllers of a name for a stepped run, as :func:`fullcar.simulate` reads the name,
+    except that an AMC with the deterministic preview (which needs the whole maneuver in
+    advance) previews by the rate of change instead."""
     if control in (None, "none"):
         return None
     if isinstance(control, str) and "amc" in control:
-        out = []
-        for part in control.split("+"):
-            if part == "amc":
-                out.append(ConstrainedAMC(vehicle, preview="rate"))
-            elif part == "amc-lq":
-                out.append(AMC(vehicle, preview="rate"))
-            elif part == "amc-thesis":
-                out.append(AMC.thesis(vehicle, preview="rate"))
-            else:
-                out.append(part)
-        return out
+        return [_rate_preview(c) if c.multipass else c for c in controllers_for(control, vehicle)]
     return control
+
+
+def _rate_preview(amc):
+    """The same AMC previewing by the rate of change."""
+    c = copy.copy(amc)
+    c.preview = "rate"
+    return c
 
 
 class Stepper:
