@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test quick bench lint venv clean
+.PHONY: demo test quick bench lint docs dist venv clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -26,8 +26,18 @@ quick: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
+docs: $(STAMP)
+	rm -rf build/docs docs/gallery docs/sg_execution_times.rst
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs build/docs
+	@echo "the site: build/docs/index.html"
+
+dist: $(STAMP)
+	rm -rf dist
+	$(BIN)/python -m build --no-isolation --outdir dist .
+	$(BIN)/twine check --strict dist/*
+
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks tools examples
 
 clean:
-	rm -rf $(VENV) report build *.egg-info
+	rm -rf $(VENV) report build dist docs/gallery docs/sg_execution_times.rst *.egg-info

@@ -113,6 +113,21 @@ def test_import_and_help_do_not_import_heavy_libraries():
     assert out.stdout.split() == ["True", "True"], out.stdout  # the cache folder reached numba
 
 
+def test_public_names_are_the_same_whatever_was_imported_first():
+    """The lazily loaded public names are the documented objects whichever layer a user
+    imports first: ``fullcar.sweep`` is the sweep function (it was the module
+    ``fullcar.analysis.sweep`` after ``import fullcar.analysis``, whose layers ask the package
+    root for ``maneuvers`` while half imported)."""
+    check = ("import fullcar, inspect; "
+             "print(inspect.isfunction(fullcar.sweep), inspect.isfunction(fullcar.simulate), "
+             "inspect.ismodule(fullcar.maneuvers), inspect.isclass(fullcar.Vehicle))")
+    for first in ("import fullcar.analysis", "from fullcar.analysis import monte_carlo",
+                  "import fullcar.control", "import fullcar.maneuvers", "import fullcar"):
+        out = subprocess.run([sys.executable, "-c", f"{first}\n{check}"], capture_output=True,
+                             text=True, check=True)
+        assert out.stdout.split() == ["True"] * 4, (first, out.stdout)
+
+
 def test_stability_map_tire_option_reaches_the_map(tmp_path):
     """`fullcar stability-map --tire combined` maps with the combined-slip tire: its stable
     fraction is the API's with tire="combined" (not the pure-slip default's, which differs on

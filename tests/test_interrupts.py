@@ -55,6 +55,49 @@ def test_interrupt_in_quick_subcommands(monkeypatch, tmp_path, capsys, command):
     assert capsys.readouterr().err.strip().splitlines() == ["fullcar: interrupted"]
 
 
+SWALLOWED = """
+import gc, os, signal, sys, time
+from fullcar import cli
+
+class Swallows:  # an interrupt that lands in a __del__ is swallowed by Python
+    def __del__(self):
+        os.kill(os.getpid(), signal.SIGINT)
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 0.2:  # the handler runs here, inside __del__
+            pass
+
+def command(args):
+    Swallows()
+    gc.collect()
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 5.0:  # a command that would run on
+        pass
+    print("ran to the end")
+    return 0
+
+cli._cmd_list = command
+sys.exit(cli.main(["list"]))
+"""
+
+
+@pytest.mark.parametrize("repeat", [True, False])
+def test_an_interrupt_swallowed_inside_a_finaliser_still_stops_the_command(repeat):
+    """An interrupt landing in a ``__del__`` or weakref callback (Python prints "Exception
+    ignored" and goes on) is raised again until main() catches it: one line, exit 130, and the
+    command does not run to its end. Without the repetition (REPEAT_S = 1 hour) the same
+    command runs on and exits 0 (seen once in the suite: `reproduce` finished after a
+    swallowed interrupt)."""
+    slow = "from fullcar import cli\ncli.REPEAT_S = 3600.0"
+    code = SWALLOWED if repeat else SWALLOWED.replace("from fullcar import cli", slow)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60, preexec_fn=_default_sigint)
+    if repeat:
+        assert p.returncode == 130 and "ran to the end" not in p.stdout, (p.stdout, p.stderr)
+        assert p.stderr.strip().splitlines() == ["fullcar: interrupted"], p.stderr
+    else:
+        assert p.returncode == 0 and "ran to the end" in p.stdout, (p.stdout, p.stderr)
+
+
 def _default_sigint():
     """In the child before exec: SIGINT's default disposition, whatever the test run inherited
     (a background job of a non-interactive shell starts with SIGINT ignored, and an ignored

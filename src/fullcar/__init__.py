@@ -38,7 +38,7 @@ def _load() -> None:
     from . import analysis
     from . import control
     from . import maneuvers
-    from .analysis import sweep
+    from .analysis.sweep import sweep
     from .control.protocol import CompiledController
     from .control.protocol import Controller
     from .params import ParameterError
@@ -72,7 +72,26 @@ _results.set_plotter(_plot_result)
 _LOADING = []
 
 
+_SUBPACKAGES = frozenset({"analysis", "control", "maneuvers"})
+
+
 def __getattr__(name: str):
+    # a subpackage is imported alone: a layer's own "from .. import maneuvers" asks for it
+    # here while that layer is half imported, and loading the whole API then would bind names
+    # the half-imported layer does not have yet (fullcar.sweep became the module, not the
+    # function, after "import fullcar.analysis")
+    if name in _SUBPACKAGES and not _LOADING:
+        _LOADING.append(name)
+        try:  # (the nested look-up that "from . import" makes answers "absent", see below)
+            if name == "analysis":
+                from . import analysis as module
+            elif name == "control":
+                from . import control as module
+            else:
+                from . import maneuvers as module
+        finally:
+            _LOADING.clear()
+        return module
     # while _load runs, "from . import analysis" asks for the attribute before importing the
     # submodule: answer "absent" then, so that the import goes on
     if name in _LAZY and not _LOADING:

@@ -7,9 +7,13 @@ and ``fullcar list`` compile nothing.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
+import threading
 
+from ._version import __version__
 from .commands import CLIError
 from .commands import cmd_fmu
 from .commands import cmd_sweep
@@ -244,6 +248,7 @@ def _cmd_stability(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fullcar", description="14-DOF vehicle dynamics with "
                                 "integrated ESC and attitude motion control")
+    p.add_argument("--version", action="version", version=f"fullcar {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("list", help="show vehicles, maneuvers, models, tires and controllers")
@@ -366,17 +371,71 @@ def _cmd_warmup(args) -> int:
     return 0
 
 
+REPEAT_S = 0.05
+"""While an interrupt is not yet caught by :func:`main`, it is raised again every REPEAT_S s."""
+
+
+def _on_sigint(signum, frame):
+    signal.setitimer(signal.ITIMER_REAL, REPEAT_S, REPEAT_S)
+    raise KeyboardInterrupt
+
+
+def _on_repeat(signum, frame):
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def repeated_interrupts():
+    """SIGINT raises KeyboardInterrupt as usual, and again every :data:`REPEAT_S` s until the
+    caller stops the timer (``signal.setitimer(signal.ITIMER_REAL, 0)``, as :func:`main` does
+    when it catches it). Python swallows an exception raised inside a weakref callback or a
+    ``__del__`` (it prints "Exception ignored in ..."), so an interrupt landing there would let
+    the command run on to the end; inside this context such a swallowed KeyboardInterrupt is
+    not printed either (other unraisable exceptions are). Left as they are when SIGINT is
+    ignored (a background job) or outside the main thread."""
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield
+        return
+    hook = sys.unraisablehook
+
+    def unraisable(u):
+        if not (isinstance(u.exc_type, type) and issubclass(u.exc_type, KeyboardInterrupt)):
+            hook(u)
+
+    previous = (signal.signal(signal.SIGINT, _on_sigint),
+                signal.signal(signal.SIGALRM, _on_repeat))
+    sys.unraisablehook = unraisable
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGINT, previous[0])
+        signal.signal(signal.SIGALRM, previous[1])
+        sys.unraisablehook = hook
+
+
 def main(argv=None) -> int:
     """Run the command line; exit codes: 0 done, 1 an experiment failed, 2 a refused input or
     file error (one line, no traceback), 3 a run stopped by an event, 130 interrupted (SIGINT,
     one line; outputs are written atomically, so nothing partial is left). A SIGINT ignored at
     start (a background job) stays ignored, as in Python (docs/reliability.md)."""
+    with repeated_interrupts():
+        return _main(argv)
+
+
+def _main(argv) -> int:
     try:
-        args = build_parser().parse_args(argv)
-        if getattr(args, "compiles", False):
-            _cold_notice()
-        return args.func(args)
+        try:
+            args = build_parser().parse_args(argv)
+            if getattr(args, "compiles", False):
+                _cold_notice()
+            return args.func(args)
+        except KeyboardInterrupt:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)  # (a repeat landing before this line
+            raise                                      # is caught by the outer handler)
     except KeyboardInterrupt:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
         print("fullcar: interrupted", file=sys.stderr)
         return 130
     except (FullcarError, ValueError, OSError) as e:

@@ -23,9 +23,9 @@ from ..units import kph_to_mps
 @dataclass(frozen=True, kw_only=True)
 class StabilityCriterion:
     """Thresholds of section 4.5 (SI). Unstable if, at any time, the speed exceeds
-    ``max_speed_factor`` times the initial speed, |yaw rate| > ``max_yaw_rate``, |roll| >
-    ``max_roll`` or |pitch| > ``max_pitch`` (or the run stops with an event); or if at
-    ``time_limit`` |yaw rate| > ``settle_yaw_rate`` or |v| > ``settle_lateral_velocity``."""
+    ``max_speed_factor`` times the initial speed, ``|yaw rate|`` > ``max_yaw_rate``, ``|roll|`` >
+    ``max_roll`` or ``|pitch|`` > ``max_pitch`` (or the run stops with an event); or if at
+    ``time_limit`` ``|yaw rate|`` > ``settle_yaw_rate`` or ``|v|`` > ``settle_lateral_velocity``."""
 
     time_limit: float = param(2.5, unit="s", doc="time allowed to reach the equilibrium", lo=0,
                               lo_open=True, hi=120)

@@ -166,7 +166,7 @@ class AMC(BuiltinController):
     """An ideal actuator (the thesis's)."""
 
     def slide_thresholds(self) -> tuple[float, float, float, float]:
-        """(|beta| rad, |u r| m/s^2) beyond which the forces fade out and the rates (1/s) at
+        """(``|beta|`` rad, ``|u r|`` m/s^2) beyond which the forces fade out and the rates (1/s) at
         which they may come back and go; zeros: never."""
         return 0.0, 0.0, 0.0, 0.0
     # the controller protocol (.builtin): the 7-DOF vertical state by name, the roll and pitch

@@ -70,8 +70,9 @@ class ConstrainedAMC(AMC):
     reads = AMC.reads + ("beta", "u", "yaw_rate")
 
     def slide_thresholds(self) -> tuple[float, float, float, float]:
-        """The slide fade: |beta| > ``slide_beta_deg`` or |u r| beyond ``slide_yaw`` times the
-        friction limit mu g (docs/amc.md); the forces come back at ``slide_return`` per s."""
+        """The slide fade: ``|beta|`` > ``slide_beta_deg`` or ``|u r|`` beyond ``slide_yaw``
+        times the friction limit mu g (docs/amc.md); the forces come back at ``slide_return``
+        per s."""
         return (math.radians(self.slide_beta_deg),
                 self.slide_yaw * self.vehicle.friction * self.vehicle.gravity, self.slide_return,
                 self.slide_release)

@@ -157,6 +157,18 @@ class ESC(BuiltinController):
     The thesis uses the sprung c.g. distances with m_T; for a car whose wheels do not sit
     symmetrically about the sprung c.g. that mixes two reference points, and the surface then
     settles at an offset instead of zero (docs/control.md).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The car the law is designed for (its reference model and brake limits).
+    variant : {"production", "variable", "constant", "tv"}
+        The law (:data:`VARIANTS`).
+    reference : {"plant", "thesis"} or float
+        Cornering stiffness of the yaw-rate reference, eq. (48) (:data:`REFERENCES`), or a
+        number in N/rad per tire.
+    **gains : float
+        Any :class:`ESCGains` field, in its SI unit (the field table gives units and ranges).
     """
 
     def __init__(self, vehicle, variant: str = "production", *, reference="plant", **gains):
@@ -249,7 +261,7 @@ class ESC(BuiltinController):
         return plant_stiffnesses(v, tire)
 
     def slip_target(self, tire=None) -> float:
-        """The slip control's target |slip ratio|: the gain if set, else where the tire's
+        """The slip control's target ``|slip ratio|``: the gain if set, else where the tire's
         pure-slip longitudinal force peaks at the rear static load (0.1 for a linear tire)."""
         if self.gains.slip_target is not None:
             return self.gains.slip_target

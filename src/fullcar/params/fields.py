@@ -109,7 +109,9 @@ def validate_dataclass(obj: Any, source: str | None = None) -> None:
 
 
 def describe(cls: Any) -> list[dict]:
-    """Rows ``{name, symbol, unit, doc, range, default}`` for every parameter field of ``cls``."""
+    """Rows ``{name, symbol, unit, doc, range, default, required}`` for every parameter field of
+    ``cls`` (``default`` None: required, or, when ``required`` is False, derived from other
+    fields as ``doc`` says)."""
     rows = []
     for f in dataclasses.fields(cls):
         if "unit" not in f.metadata:
@@ -124,6 +126,7 @@ def describe(cls: Any) -> list[dict]:
                 "doc": m["doc"],
                 "range": range_text(m),
                 "default": default,
+                "required": f.default is dataclasses.MISSING,
             }
         )
     return rows

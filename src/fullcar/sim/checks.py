@@ -51,19 +51,19 @@ _LIMIT_BOUNDS = {
 class Limits:
     """Validity limits that stop a run with an event, and the work a call may take (SI).
 
-    ``roll``, ``pitch``: largest |angle|, rad. ``liftoff_time``: how long a wheel may stay off the
-    ground (14-DOF), s. ``wheel_speed``: largest wheel circumferential speed r_o |omega|, m/s
-    (360 km/h). ``suspension_travel``: largest suspension deflection from the static position,
-    m. None (default): through a stop, i.e. beyond the vehicle's travel to its bump or rebound
-    stop plus the stop's compressible length (beyond it the stop is solid; docs/models.md,
-    "Bump stops"), or 0.5 m from static for a vehicle without stops (``stop_rate = 0``, as the
-    thesis), which bounds the validity of the linearised suspension geometry. ``max_substeps``:
-    most RK4 steps per sample the sub-step schedule may need (a stiffer vehicle is refused before
-    the run). ``max_memory``: bytes the logged signals may take (None: half the machine's memory).
-    ``allow_negative_load``: the linear vertical plant (7dof-v) has a linear tire that pulls the
-    wheel down once its load goes negative, so by default a negative load stops the run; True
-    lets it go on (to study the linear system itself, e.g. a controller design check).
-    """
+    ``roll``, ``pitch``: largest ``|angle|``, rad. ``liftoff_time``: how long a wheel may stay
+    off the ground (14-DOF), s. ``wheel_speed``: largest wheel circumferential speed ``r_o
+    |omega|``, m/s (360 km/h). ``suspension_travel``: largest suspension deflection from the
+    static position, m. None (default): through a stop, i.e. beyond the vehicle's travel to its
+    bump or rebound stop plus the stop's compressible length (beyond it the stop is solid;
+    docs/models.md, "Bump stops"), or 0.5 m from static for a vehicle without stops (``stop_rate
+    = 0``, as the thesis), which bounds the validity of the linearised suspension geometry.
+    ``max_substeps``: most RK4 steps per sample the sub-step schedule may need (a stiffer
+    vehicle is refused before the run). ``max_memory``: bytes the logged signals may take (None:
+    half the machine's memory). ``allow_negative_load``: the linear vertical plant (7dof-v) has
+    a linear tire that pulls the wheel down once its load goes negative, so by default a
+    negative load stops the run; True lets it go on (to study the linear system itself, e.g. a
+    controller design check)."""
 
     roll: float = math.radians(25.0)
     pitch: float = math.radians(15.0)

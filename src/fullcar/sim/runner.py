@@ -126,7 +126,7 @@ def run_settings(vehicles, model: str, tire_code: int, tire_model, limits: Limit
 def max_stable_step(vehicle: Vehicle, *, model: str = "14dof", tire="pacejka",
                     speed: float = 20.0, slip_speed: float = 2.0) -> float:
     """Largest RK4 step (s) that keeps the slip and wheel-hop modes stable at ``speed`` (m/s),
-    from |h lambda| <= 2.5 with lambda = lateral coefficient / max(speed, v_low) + hop (the
+    from ``|h lambda| <= 2.5`` with lambda = lateral coefficient / max(speed, v_low) + hop (the
     wheel-spin modes are integrated exponentially and do not limit the step)."""
     name, code, tm = resolve_tire(tire)
     st = run_settings([linearized(vehicle, (name, code, tm))], model, code, tm, Limits(), 1.0)
@@ -197,19 +197,20 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
              slip_speed: float = 2.0):
     """Simulate ``vehicle`` through ``maneuver`` (its duration: ``maneuver.with_duration``).
 
-    Main arguments
-    --------------
+    Parameters
+    ----------
     vehicle : Vehicle or list of Vehicle
         One vehicle, or a list (a parameter batch, run in parallel).
     maneuver : Maneuver or list of Maneuver
         Inputs over time, duration and initial speed (:mod:`fullcar.maneuvers`); a list makes a
         batch (its maneuvers must share a duration).
     model : "14dof" | "7dof-h" | "7dof-v"
-    tire : "linear" | "linear-fixed" | "pacejka" (pure slip) | "combined" | a .tir file |
-        "mf:NAME" | a :class:`fullcar.Pacejka89` or :class:`fullcar.MagicFormula`
-        A name uses the shipped Pacejka '89 coefficients; an object its own coefficients,
-        friction scale ``mu`` (times the vehicle's friction) and slip model; a .tir file the
-        Magic Formula 6.1 / 5.2 (docs/tires.md). Default: the vehicle's ``tire_file``, else
+    tire : str or Pacejka89 or MagicFormula, optional
+        "linear", "linear-fixed", "pacejka" (pure slip), "combined", a .tir file, "mf:NAME", or
+        a :class:`fullcar.Pacejka89` or :class:`fullcar.MagicFormula` object. A name uses the
+        shipped Pacejka '89 coefficients; an object its own coefficients, friction scale ``mu``
+        (times the vehicle's friction) and slip model; a .tir file the Magic Formula 6.1 / 5.2
+        (docs/tires.md). Default: the vehicle's ``tire_file``, else
         "pacejka".
     control : None | "none" | controller name | controller object or list (:mod:`fullcar.control`)
         fullcar's controllers by name or object, and users' own: any object with ``reads``,
@@ -226,8 +227,8 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
         metrics (``res.metrics``: maxima, final values, RMS sideslip), which keeps memory bounded
         for huge batches. Metrics are always computed from every sample.
 
-    Other arguments
-    ---------------
+    Other Parameters
+    ----------------
     method : "rk4" (compiled, default) or a :func:`scipy.integrate.solve_ivp` method name
         ("RK45", "DOP853", "Radau", "LSODA") on the same compiled right-hand side, for
         cross-checks (no controllers).
@@ -244,7 +245,9 @@ def simulate(vehicle: Vehicle | list[Vehicle], maneuver: Maneuver | list[Maneuve
 
     Returns
     -------
-    SimResult for a single run, BatchResult (list of SimResult) for a batch.
+    SimResult or BatchResult
+        A :class:`SimResult` for a single run, a :class:`BatchResult` (a list of SimResult) for
+        a batch.
     """
     _choice("model", model, MODELS)
     _choice("method", method, METHODS)

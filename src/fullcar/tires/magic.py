@@ -163,6 +163,6 @@ class MagicFormula:
         return float(np.abs(self.fx_pure(float(fz), k)).max())
 
     def peak_y(self, fz) -> float:
-        """Peak of the pure |Fy0| curve at load fz (N), zero camber, from a dense evaluation."""
+        """Peak of the pure ``|Fy0|`` curve at load fz (N), zero camber, from a dense evaluation."""
         a = np.linspace(-0.6, 0.6, 4001)
         return float(np.abs(self.fy_pure(float(fz), a)).max())
