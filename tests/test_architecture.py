@@ -258,3 +258,32 @@ def test_no_module_imports_another_modules_private_name():
                     if n.startswith("_") and not n.startswith("__") and n not in PRIVATE_MODULES:
                         bad.append(f"{path.relative_to(SRC)}:{node.lineno} imports {n}")
     assert bad == [], bad
+
+
+SETUP = ("pack_vehicle", "initial_states", "run_settings", "resolve_control",
+         "bind_controllers")
+"""What builds a run: called only by the run plan (sim/plan.py), whichever entry point runs."""
+
+
+def _calls(tree: ast.AST) -> set[str]:
+    return {n.func.id if isinstance(n.func, ast.Name) else n.func.attr
+            for n in ast.walk(tree) if isinstance(n, ast.Call)
+            and isinstance(n.func, (ast.Name, ast.Attribute))}
+
+
+def test_one_run_plan_for_every_entry_point():
+    """simulate is at most 60 lines (its docstring included): it builds a plan and runs it;
+    the run's setup (packing the vehicles, the initial states, the run settings, the
+    controllers) is called from sim/plan.py only, so simulate, its SciPy methods and the
+    Stepper cannot set up a run in different ways; both entry points build their plan there."""
+    runner = ast.parse(MODULES["fullcar.sim.runner"].read_text())
+    sim = next(n for n in runner.body if isinstance(n, ast.FunctionDef)
+               and n.name == "simulate")
+    assert sim.end_lineno - sim.lineno + 1 <= 60
+    for name, path in MODULES.items():
+        tree = ast.parse(path.read_text())
+        defined = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+        stray = (_calls(tree) & set(SETUP)) - defined
+        assert name == "fullcar.sim.plan" or not stray, (name, sorted(stray))
+    for entry in ("fullcar.sim.runner", "fullcar.sim.stepper"):
+        assert {"request", "plan"} <= _calls(ast.parse(MODULES[entry].read_text())), entry

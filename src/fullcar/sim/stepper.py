@@ -7,15 +7,8 @@ reproduces ``simulate`` bit for bit."""
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 
-from ..control import resolve_control
-from ..control.protocol import bind_controllers
-from ..control.protocol import split_control
-from ..control.resolve import controllers_for
-from ..control.resolve import written_by
 from ..errors import Bound
 from ..errors import InputError
 from ..layouts import run as LR
@@ -25,47 +18,22 @@ from ..layouts.plant import IN_STEER
 from ..layouts.plant import IN_TORQUE
 from ..layouts.plant import N_CORNERS
 from ..layouts.plant import N_INPUT
-from ..layouts.plant import XS
-from ..layouts.plant import XT
 from ..layouts.signals import INDEX
 from ..layouts.signals import N_SIG
 from ..maneuvers import straight
 from ..models.dispatch import MODELS
 from ..params import Vehicle
-from ..params.packed import P_FRICTION
-from ..params.packed import pack_vehicle
-from ..tires import linearized
-from ..tires import resolve_tire
 from .checks import NX
 from .checks import Limits
-from .checks import check_initial
 from .loop import advance
 from .loop import new_memory
 from .loop import peek_row
+from .plan import plan
+from .plan import request
 from .record import init_record
-from .runner import initial_states
-from .runner import run_settings
 
 FOREVER = 2**62
 """Sample count of an open-ended run (a co-simulation ends when its host stops)."""
-
-
-def _controller(control, vehicle):
-    """The controllers of a name for a stepped run, as :func:`fullcar.simulate` reads the name,
-    except that an AMC with the deterministic preview (which needs the whole maneuver in
-    advance) previews by the rate of change instead."""
-    if control in (None, "none"):
-        return None
-    if isinstance(control, str) and "amc" in control:
-        return [_rate_preview(c) if c.multipass else c for c in controllers_for(control, vehicle)]
-    return control
-
-
-def _rate_preview(amc):
-    """The same AMC previewing by the rate of change."""
-    c = copy.copy(amc)
-    c.preview = "rate"
-    return c
 
 
 class Stepper:
@@ -90,44 +58,28 @@ class Stepper:
             raise InputError(f"Stepper: model must be one of {', '.join(MODELS)}, got {model!r}")
         self.dt = Bound(0, 0.05, "s", lo_open=True).check("dt", dt, "Stepper")
         speed = Bound(0, 100, "m/s").check("speed", speed, "Stepper")
-        tire = (vehicle.tire_file or "pacejka") if tire is None else tire
-        name, code, tm = resolve_tire(tire)
-        vehicle = linearized(vehicle, (name, code, tm))
-        self.vehicle, self.model = vehicle, model
-        limits = limits or Limits()
-        packed = pack_vehicle(vehicle, slip_speed)
-        packed[P_FRICTION] *= tm.mu
-        initial = {} if initial is None else initial
-        check_initial(initial)
-        man = straight(speed_kph=speed * 3.6, duration=1.0)
-        (x0,), _ = initial_states(model, packed[None], code, tm.coefficients, [man],
-                                   [initial])
-        self._settings = run_settings([vehicle], model, code, tm, limits, self.dt)
-        builtin, users = split_control(control)
-        # the AMC measures from the static compressions (eqs. 88-89), as in simulate
-        statics = ([(x0[XS : XS + N_CORNERS].copy(), x0[XT : XT + N_CORNERS].copy())]
-                   if model == "14dof" else None)
-        ctrl, cp, meta, _ = resolve_control(_controller(builtin, vehicle), [vehicle],
-                                            model=model, dt=self.dt, statics=statics,
-                                            tire=(name, code, tm))
-        self._users = bind_controllers(users, model=model, dt=self.dt,
-                                       taken=written_by(builtin, vehicle) if users else {})
+        # the plan simulate makes for one run of a straight maneuver at this speed (the same
+        # packed vehicle, initial state, settings and controllers; the AMC measures from the
+        # static compressions, eqs. 88-89), stepped instead of run through
+        req = request(vehicle, straight(speed_kph=speed * 3.6, duration=1.0), initial,
+                      model=model, tire=tire, control=control, dt=self.dt, log="full",
+                      method="rk4", substeps=None, limits=limits, slip_speed=slip_speed)
+        p = plan(req, stepped=True)
+        self.vehicle, self.model = req.vehicles[0], model
+        x0 = p.X0[0]
+        self._settings = p.settings
+        self._users = p.bound
         for u in self._users:
             if u.compiled:
                 raise InputError("Stepper: a compiled controller runs in simulate's compiled "
                                  "loop; give the Stepper a Python controller")
             u.reset()
-        if self._users:
-            meta = "+".join([u.name for u in self._users] + ([] if builtin is None else [meta]))
-        self.meta = {"vehicle": vehicle.name, "tire": name, "control": meta, "model": model}
+        self.meta = {k: p.meta[k] for k in ("vehicle", "tire", "control", "model")}
+        ctrl, cp, code = p.ctrl_code, p.CP, req.tire_spec[1]
         self._cfg = LR.RUN_CONFIG.pack({"model": MODELS[model], "tire": code, "ctrl": ctrl,
                                         "nsub": 0, "nout": FOREVER, "dec": 0}).astype(np.int64)
         (params,) = cp
-        self._data = (packed, tm.coefficients, np.zeros((1, 1)), params)
-        if model == "7dof-v":
-            from ..models.vertical7 import pack_linear
-
-            self._data = (packed, tm.coefficients, pack_linear(vehicle), params)
+        self._data = (p.P[0], req.tire_spec[2].coefficients, p.lin, params)
         self.x = x0.copy()
         self._mem = new_memory(self.x.size)
         self._rec = np.empty(LR.N_RECORD)
