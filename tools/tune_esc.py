@@ -60,7 +60,7 @@ def _fmvss(car, gains) -> dict:
         if r["responsiveness_applies"]:
             margins.append(abs(r["lateral_displacement_m"]) / 1.83 - 1.0)
     first_g = math.inf
-    for rec in v["_runs"]:
+    for rec in v.runs:
         if rec.label.startswith("sis"):
             res = rec.result
             on = np.flatnonzero(np.abs(res.corners("torque_cmd")).max(axis=1) > 1.0)

@@ -25,7 +25,7 @@ v = iso3888(car, part=2, control="esc", speeds_kph=speeds, resolution_kph=5.0 if
 
 best = v["highest_speed_kph"]  # None when even the lowest speed fails
 best_text = "none" if best is None else f"{best:.1f} km/h"
-runs = {round(r.row["speed_kph"], 3): r for r in v["_runs"]}
+runs = {round(r.row["speed_kph"], 3): r for r in v.runs}
 fails = sorted(s for s, r in runs.items() if not r.row["pass"] and best is not None and s > best)
 
 fig, ax = plt.subplots(figsize=(10, 3.6))

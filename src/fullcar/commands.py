@@ -147,26 +147,12 @@ def cmd_test(args) -> int:
     with activity(args.name, enabled=False if args.quiet else None):  # counts simulated runs
         verdict = PROCEDURES[args.name](car, control=control, tire=args.tire, **kw)
     write_procedure(out, verdict, car.name)
-    if "A_deg" in verdict:
-        what = f"A = {verdict['A_deg']:.1f} deg"
-    elif "highest_speed_kph" in verdict:
-        best = verdict["highest_speed_kph"]
-        what = ("no speed passed" if best is None else
-                f"highest entry speed passed {best:.1f} km/h")
-    elif "understeer_gradient_deg_per_g" in verdict:
-        what = f"understeer gradient {verdict['understeer_gradient_deg_per_g']:.3f} deg/g"
-    elif verdict.get("runs"):
-        what = (f"yaw-rate response time {verdict['runs'][0]['yaw_rate_response_time_s']:.3f} "
-                "s")
-    else:
-        what = ("yaw-rate resonance "
-                f"{verdict['frequency_response']['resonance_frequency_hz']:.2f} Hz")
     if not args.quiet:
-        print(f"{args.name}: {'pass' if verdict['pass'] else 'fail'} ({what}); wrote "
-              f"{out / 'verdict.json'} and {out / 'index.html'}")
-    if verdict.get("note"):
-        print(f"note: {verdict['note']}", file=sys.stderr)
-    return 0 if verdict["pass"] else 1
+        print(f"{args.name}: {'pass' if verdict.passed else 'fail'} ({verdict.headline}); "
+              f"wrote {out / 'verdict.json'} and {out / 'index.html'}")
+    if verdict.note:
+        print(f"note: {verdict.note}", file=sys.stderr)
+    return 0 if verdict.passed else 1
 
 
 def warmup(*, quiet: bool = False) -> float:

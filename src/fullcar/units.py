@@ -14,6 +14,9 @@ STANDARD_GRAVITY = 9.81
 
 MPS_PER_KPH = 1.0 / 3.6
 """Metres per second in one kilometre per hour."""
+KPH_PER_MPS = 3.6
+"""Kilometres per hour in one metre per second (code that divides by it keeps the rounding of
+``x / 3.6``, which differs from ``x * MPS_PER_KPH`` in the last bit)."""
 
 
 def kph_to_mps(speed_kph):

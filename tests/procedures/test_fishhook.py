@@ -38,7 +38,7 @@ def test_fishhook_profile_and_roll_rate_trigger(tmp_path):
                                  row["event"])
         assert np.abs(csv[:, 1]).max() == pytest.approx(6.5 * v["A_deg"], rel=1e-9)
     car = fullcar.vehicle("neutral")
-    r = fishhook(car)["_runs"][0]
+    r = fishhook(car).runs[0]
     t_hold = 1.0 + r.row["amplitude_deg"] / 720.0
     t_c = t_hold + r.row["dwell_s"]
     p = np.abs(np.degrees(r.result["roll_rate_body"]))

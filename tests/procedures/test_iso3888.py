@@ -95,7 +95,7 @@ def test_highest_speed_is_bracketed_by_a_failure(part):
     assert all(r["pass"] for s, r in runs.items() if s < best)
     for s, r in runs.items():
         assert r["entry_speed_kph"] == pytest.approx(s, abs=0.1)
-    rec = next(x for x in v["_runs"] if x.row["speed_kph"] == best)
+    rec = next(x for x in v.runs if x.row["speed_kph"] == best)
     u = rec.result["u"]
     exit_ = rec.result["x"] > APPROACH + 60.0
     if part == 2:

@@ -19,10 +19,11 @@ from ..errors import InputError
 from ..params import Vehicle
 from ..sim.runner import Limits
 from ..sim.runner import simulate
-from .fmvss126 import DT
-from .fmvss126 import LEAD_S
-from .fmvss126 import RunRecord
-from .fmvss126 import road_wheel_table
+from .common import DT
+from .common import LEAD_S
+from .common import RunRecord
+from .common import Verdict
+from .common import road_wheel_table
 from .fmvss126 import sis_a
 from .fmvss126 import sis_runs
 from .swd import SIGN
@@ -69,7 +70,7 @@ def _tip_up(r, direction: str) -> tuple[bool, float]:
     return bool(rolled or both.max() >= LIFT_M), float(max(both.max(), 0.0))
 
 
-def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: int = 6) -> dict:
+def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: int = 6) -> Verdict:
     """The fishhook series on ``car`` with ``control``: A from one SIS run each way (mean,
     rounded to 0.1 deg), then each entry speed and direction until the first tip-up per
     direction. ``pass`` = no tip-up."""
@@ -106,7 +107,7 @@ def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: 
         runs.append(RunRecord(f"fishhook_{direction}_{speed:.0f}", r, swa, row))
         if tip:
             tipped.add(direction)
-    return {"procedure": "fishhook", "pass": not any(x["tip_up"] for x in rows),
+    data = {"procedure": "fishhook", "pass": not any(x["tip_up"] for x in rows),
             "A_deg": a_deg, "runs": rows,
             "choices": {"tire": tire, "control": describe_control(control),
                         "A": "one SIS run each way at 80 km/h, 13.5 deg/s (as FMVSS 126), mean",
@@ -114,5 +115,5 @@ def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: 
                         f"(timeout {DWELL_TIMEOUT_S:g} s)", "entry": "coasting, no torque",
                         "tip_up": "both inside wheels (of the counter-steer) lifted >= 50.8 mm "
                         "at once (lift = -tire compression), or roll beyond 25 deg",
-                        "steering_ratio": car.steering_ratio},
-            "_runs": runs}
+                        "steering_ratio": car.steering_ratio}}
+    return Verdict("fishhook", data, runs, headline=f"A = {a_deg:.1f} deg")

@@ -11,17 +11,21 @@ laboratory are arguments, stated in the verdict: the SIS regression window, the 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from dataclasses import field
 
 import numpy as np
 
-from .. import maneuvers as M
 from ..control.protocol import describe_control
 from ..errors import Bound
 from ..errors import InputError
 from ..params import Vehicle
 from ..sim.runner import simulate
+from .common import DT
+from .common import LEAD_S
+from .common import SPEED_KPH
+from .common import RunRecord
+from .common import Verdict
+from .common import held_speed_runs
+from .common import road_wheel_table
 from .swd import SIGN
 from .swd import T3
 from .swd import amplitude_series
@@ -30,30 +34,21 @@ from .swd import phaseless
 from .swd import process_swd
 from .swd import swd_profile
 
-SPEED_KPH = 80.0
 SIS_RATE_DEG_S = 13.5
-LEAD_S = 1.0
-"""s of straight driving before a steer (the SWD's zeroing range needs 1 s of static data)."""
-DT = 0.005
-
-
-@dataclass
-class RunRecord:
-    """One simulated run of the procedure: its label, result and, for SWD, its judged row."""
-
-    label: str
-    result: object
-    swa_deg: np.ndarray
-    row: dict = field(default_factory=dict)
-
-
-def road_wheel_table(t, swa_deg, ratio, torque=None, speed_kph=SPEED_KPH):
-    return M.from_table(t, swa_deg / ratio, torque_nm=torque, speed_kph=speed_kph)
+"""The slowly increasing steer's steering-wheel rate, deg/s (the regulation's)."""
+SIS_END_DEG = 162.0
+"""Where the SIS ramp stops, deg (12 s at 13.5 deg/s: past 0.4 g, the regression window's top,
+for every preset; the run ends there or at the window's top when ``end_g`` says so)."""
+LIGHT_VEHICLE_MAX_KG = 3500.0
+"""Vehicles up to this mass (GVWR) must also meet the lateral displacement of 1.83 m (1.52 m
+above it), kg (S5.2.3)."""
+AY_FILTER_HZ = 6.0
+"""The regulation's phaseless low-pass on the lateral acceleration, Hz."""
 
 
 def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iterations: int,
             rate_deg_s: float = SIS_RATE_DEG_S, speed_kph: float = SPEED_KPH,
-            swa_end: float = 162.0):
+            swa_end: float = SIS_END_DEG):
     """One SIS run at ``rate_deg_s`` (the regulation's 13.5 deg/s) to ``swa_end`` deg, the drive
     torque (equal on the four wheels) learnt over ``iterations`` passes so that the speed stays
     at ``speed_kph`` (80 km/h; ISO 4138's constant-speed method uses the same run), see
@@ -64,56 +59,11 @@ def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iteration
 
 def sis_runs(car: Vehicle, directions, control, tire, end_g: float, iterations: int,
              rate_deg_s: float = SIS_RATE_DEG_S, speed_kph: float = SPEED_KPH,
-             swa_end: float = 162.0) -> list:
+             swa_end: float = SIS_END_DEG) -> list:
     """:func:`sis_run` for each of ``directions`` ("ccw" / "cw"), one batch; [(result, swa)]."""
     t = np.arange(0.0, LEAD_S + swa_end / rate_deg_s + DT / 2, DT)
     swas = [SIGN[d] * rate_deg_s * np.clip(t - LEAD_S, 0.0, None) for d in directions]
     return held_speed_runs(car, t, swas, control, tire, speed_kph, iterations, end_g)
-
-
-def held_speed_run(car: Vehicle, t, swa, control, tire, speed_kph: float, iterations: int,
-                   end_g: float = math.inf):
-    """:func:`held_speed_runs` for one steering-wheel angle ``swa``; (result, swa)."""
-    return held_speed_runs(car, t, [swa], control, tire, speed_kph, iterations, end_g)[0]
-
-
-def held_speed_runs(car: Vehicle, t, swas, control, tire, speed_kph: float, iterations: int,
-                    end_g: float = math.inf) -> list:
-    """Simulate each steering-wheel angle of ``swas`` (deg over ``t``, s) at ``speed_kph``, one
-    batch, held by a drive torque, equal on the four wheels, learnt over up to ``iterations``
-    passes: tau += 0.8 m_T r_o / 4 de/dt (an iterative-learning update that converges for a
-    rigid car, where the speed's slope is 4 tau / (m_T r_o)), each run's torque frozen once its
-    speed error stays under 0.1 km/h where |a_y| <= ``end_g`` (so a batch gives what single
-    runs give). Returns [(result, swa up to the result's end)]."""
-    g = car.gravity
-    tq = [np.zeros((t.size, 4)) for _ in swas]
-    done = [False] * len(swas)
-    u_ref = speed_kph / 3.6
-    k = car.total_mass * car.tire_radius / 4.0
-    lim = min(car.max_drive_torque, car.max_brake_torque)
-
-    def batch():
-        mans = [road_wheel_table(t, swa, car.steering_ratio, q, speed_kph)
-                for swa, q in zip(swas, tq, strict=True)]
-        return simulate(car, mans, control=control, tire=tire, dt=DT)
-
-    for _ in range(iterations):
-        res = batch()
-        for i, r in enumerate(res):
-            if done[i]:
-                continue
-            n = r.time.size
-            e = np.zeros(t.size)
-            e[:n] = u_ref - r["u"]
-            e[n:] = e[n - 1] if n else 0.0
-            corr = 0.8 * k * np.gradient(e, t)  # the speed's slope learnt (|1 - P L| = 0.2)
-            corr = np.convolve(corr, np.ones(20) / 20, mode="same")
-            tq[i] = np.clip(tq[i] + corr[:, None], -lim, lim)
-            if np.abs(e[:n][np.abs(r["ay"]) <= end_g * g]).max() < 0.1 / 3.6:
-                done[i] = True
-        if all(done):
-            break
-    return [(r, swa[: r.time.size]) for r, swa in zip(batch(), swas, strict=True)]
 
 
 def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
@@ -123,7 +73,7 @@ def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
     regression of |swa| on |a_y| (a_y filtered by the 6 Hz phaseless filter) over ``window_g``
     (g), up to the first time |a_y| reaches the window's top; rounded to 0.1 deg."""
     lo, hi = window_g
-    ay = np.abs(phaseless(r["ay"], 1.0 / DT, 6.0))
+    ay = np.abs(phaseless(r["ay"], 1.0 / DT, AY_FILTER_HZ))
     top = int(np.argmax(ay >= hi * g)) if (ay >= hi * g).any() else None
     if top is None:
         raise InputError(f"SIS: |a_y| never reaches {hi:g} g (peak {ay.max() / g:.3f} g); the "
@@ -151,11 +101,11 @@ def _swd_runs(car, cases, control, tire) -> list:
 
 
 def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.2, 0.4),
-             iterations: int = 6, mass_class: str | None = None) -> dict:
+             iterations: int = 6, mass_class: str | None = None) -> Verdict:
     """Run FMVSS 126 on ``car`` with ``control`` (None: passive): 3 SIS runs each way (identical
     in a deterministic simulation; run as the regulation says), A, both SWD series, each run
-    judged. Returns the verdict dict (``pass``, ``A_deg``, ``sis``, ``swd`` rows, the
-    choices) and the runs under ``"_runs"`` (for the files)."""
+    judged. Returns the :class:`Verdict` (``pass``, ``A_deg``, ``sis``, ``swd`` rows, the
+    choices; the runs in ``verdict.runs``)."""
     if not isinstance(car, Vehicle):
         raise InputError(f"fmvss126(): car must be a fullcar Vehicle, got {type(car).__name__}")
     lo, hi = (Bound(0.01, 1.0, "g").check(f"window_g[{i}]", w, "fmvss126()")
@@ -163,7 +113,7 @@ def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.
     if not lo < 0.3 < hi:
         raise InputError(f"fmvss126(): window_g = {window_g!r} must contain 0.3 g")
     iterations = Bound(1, 50, integer=True).check("iterations", iterations, "fmvss126()")
-    mass_class = mass_class or ("light" if car.total_mass <= 3500 else "heavy")
+    mass_class = mass_class or ("light" if car.total_mass <= LIGHT_VEHICLE_MAX_KG else "heavy")
     runs, sis = [], []
     cases = [(direction, rep) for direction in ("ccw", "cw") for rep in range(3)]
     for (direction, rep), (r, swa) in zip(cases, sis_runs(
@@ -192,7 +142,7 @@ def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.
                        "event": f"not measurable: {e}"}
         rows.append(row)
         runs.append(RunRecord(label, r, swa, row))
-    return {"procedure": "fmvss126", "pass": all(x["pass"] for x in rows), "A_deg": a_deg,
+    data = {"procedure": "fmvss126", "pass": all(x["pass"] for x in rows), "A_deg": a_deg,
             "sis": sis, "swd": rows, "mass_class": mass_class,
             "worst_ratio_cos_1_00": max((x["ratio_cos_1_00"] for x in rows if "event" not in x),
                                         default=math.nan),
@@ -206,5 +156,5 @@ def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.
                         f"up to {iterations} passes (iterative learning), speed held to the "
                         "stated error", "swd_entry": "coasting from 80 km/h, no torque",
                         "a_y": "planar lateral acceleration of the body reference point (no "
-                        "roll or sensor-position correction needed)"},
-            "_runs": runs}
+                        "roll or sensor-position correction needed)"}}
+    return Verdict("fmvss126", data, runs, headline=f"A = {a_deg:.1f} deg")

@@ -24,8 +24,9 @@ from ..errors import Bound
 from ..errors import InputError
 from ..params import Vehicle
 from ..sim.runner import simulate
-from .fmvss126 import DT
-from .fmvss126 import RunRecord
+from .common import DT
+from .common import RunRecord
+from .common import Verdict
 
 APPROACH = 30.0
 """m of straight path before the entry of section 1 (the car starts there at the test speed)."""
@@ -213,7 +214,7 @@ def highest_speed(car: Vehicle, part: int, *, control=None, tire: str = "combine
 
 def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined",
             speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver=default_driver,
-            offset_definition: str = "same-side") -> dict:
+            offset_definition: str = "same-side") -> Verdict:
     """ISO 3888-``part`` on ``car`` with ``control``: the highest entry speed passed (the
     standard's result) and every run with its cone strikes. ``pass`` is True when some speed
     in the range passed. ``driver``: a driver object, or a function (path, part) -> driver."""
@@ -235,7 +236,7 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
                                  np.degrees(r["steer"]) * car.steering_ratio, row))
     lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
               "y_left_m": s.y_left} for s in crs.sections]
-    return {"procedure": f"iso3888-{part}", "pass": best is not None,
+    data = {"procedure": f"iso3888-{part}", "pass": best is not None,
             "highest_speed_kph": best, "course": crs.name, "lanes": lanes,
             "approach_m": APPROACH,
             "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "events",
@@ -254,5 +255,7 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
                         "search": f"10 km/h grid over {speeds_kph}, then 8 speeds per batch "
                         f"to {resolution_kph:g} km/h; the highest pass below the first failure",
                         "strike": "a body corner (roll and pitch neglected) outside a gated "
-                        "section's lines within its x-range"},
-            "_runs": records}
+                        "section's lines within its x-range"}}
+    return Verdict(f"iso3888-{part}", data, records,
+                   headline="no speed passed" if best is None else
+                   f"highest entry speed passed {best:.1f} km/h")

@@ -21,9 +21,10 @@ from ..errors import InputError
 from ..params import Vehicle
 from ..sim.runner import simulate
 from ..tires import linearized
-from .fmvss126 import DT
-from .fmvss126 import LEAD_S
-from .fmvss126 import RunRecord
+from .common import DT
+from .common import LEAD_S
+from .common import RunRecord
+from .common import Verdict
 from .fmvss126 import sis_runs
 from .swd import phaseless
 
@@ -140,11 +141,11 @@ class _Slice:
 
 def iso4138(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: float = SPEED_KPH,
             rate_deg_s: float = RATE_DEG_S, iterations: int = 8,
-            method: str = "constant-speed", radius: float = RADIUS) -> dict:
+            method: str = "constant-speed", radius: float = RADIUS) -> Verdict:
     """ISO 4138 constant-speed method on ``car`` with ``control``, left and right turns (one run
     each: the simulation is deterministic, the standard's repetitions add nothing), the speed
     held by the learnt drive torque of the SIS; ``method`` "constant-radius" runs
-    :func:`constant_radius` at ``radius`` instead. Returns the verdict dict and ``"_runs"``."""
+    :func:`constant_radius` at ``radius`` instead. Returns the :class:`Verdict`."""
     if not isinstance(car, Vehicle):
         raise InputError(f"iso4138(): car must be a fullcar Vehicle, got {type(car).__name__}")
     if method not in METHODS:
@@ -154,7 +155,7 @@ def iso4138(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
     if method == "constant-radius":
         cr = constant_radius(car, control=control, tire=tire, radius=radius)
         rows = cr["rows"]
-        return {"procedure": "iso4138", "pass": True, "method": method, "runs": rows,
+        data = {"procedure": "iso4138", "pass": True, "method": method, "runs": rows,
                 "note": "", "radius_m": cr["radius_m"],
                 "linear_understeer_gradient_deg_per_g": lin.understeer_gradient_deg_per_g,
                 "understeer_gradient_deg_per_g": float(np.mean(
@@ -165,8 +166,8 @@ def iso4138(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
                             f"ramp {cr['accel_mps2']:g} m/s^2 from 20 km/h",
                             "driver": cr["driver"], "fit_window_mps2": list(LINEAR_RANGE),
                             "steering_ratio": car.steering_ratio,
-                            "steering_torque": "not modelled (no steering system)"},
-                "_runs": cr["runs"]}
+                            "steering_torque": "not modelled (no steering system)"}}
+        return Verdict("iso4138", data, cr["runs"], headline=_headline(data))
     speed_kph = Bound(20, 200, "km/h").check("speed_kph", speed_kph, "iso4138()")
     rate_deg_s = Bound(0.1, 20, "deg/s").check("rate_deg_s", rate_deg_s, "iso4138()")
     speed = speed_kph / 3.6
@@ -183,7 +184,7 @@ def iso4138(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
     note = ("" if speed_kph < v_crit else f"{speed_kph:g} km/h is above the linear critical speed "
             f"{v_crit:.0f} km/h of this oversteering car: no steady state exists there, the "
             "ramp measures a divergence; test below it")
-    return {"procedure": "iso4138", "pass": True, "runs": rows, "note": note,
+    data = {"procedure": "iso4138", "pass": True, "runs": rows, "note": note,
             "linear_understeer_gradient_deg_per_g": lin.understeer_gradient_deg_per_g,
             "linear_critical_speed_kph": v_crit,
             "understeer_gradient_deg_per_g": float(np.mean(
@@ -197,5 +198,9 @@ def iso4138(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
                         "steering_ratio": car.steering_ratio,
                         "speed_control": "drive torque on all four wheels learnt over up to "
                         f"{iterations} passes", "steering_torque": "not modelled (no steering "
-                        "system): its gradient is not reported"},
-            "_runs": runs}
+                        "system): its gradient is not reported"}}
+    return Verdict("iso4138", data, runs, headline=_headline(data))
+
+
+def _headline(data: dict) -> str:
+    return f"understeer gradient {data['understeer_gradient_deg_per_g']:.3f} deg/g"

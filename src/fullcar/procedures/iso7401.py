@@ -15,11 +15,12 @@ from ..control.protocol import describe_control
 from ..errors import Bound
 from ..errors import InputError
 from ..params import Vehicle
-from .fmvss126 import DT
-from .fmvss126 import LEAD_S
-from .fmvss126 import RunRecord
-from .fmvss126 import held_speed_run
-from .fmvss126 import held_speed_runs
+from .common import DT
+from .common import LEAD_S
+from .common import RunRecord
+from .common import Verdict
+from .common import held_speed_run
+from .common import held_speed_runs
 from .swd import SIGN
 
 STEP_RATE_DEG_S = 400.0
@@ -87,7 +88,7 @@ response (``fullcar test iso7401-step`` / ``iso7401-frequency``)."""
 
 def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: float = 80.0,
             iterations: int = 6, random_s: float = 120.0, seed: int = 0,
-            parts=PARTS) -> dict:
+            parts=PARTS) -> Verdict:
     """ISO 7401 step (both directions) and random-input frequency response on ``car`` (``parts``:
     "step", "frequency" or both); the step
     amplitude is scaled (three times, from the kinematic angle) until the steady-state a_y is 4
@@ -132,15 +133,17 @@ def iso7401(car: Vehicle, *, control=None, tire: str = "combined", speed_kph: fl
         freq = _frequency_run(car, amp, control, tire, speed_kph, iterations, random_s, seed)
         runs.append(RunRecord("iso7401_random", freq.pop("_result"), freq.pop("_swa"), freq))
     name = "iso7401" if len(parts) == 2 else f"iso7401-{parts[0]}"
-    return {"procedure": name, "pass": True, "runs": steps, "frequency_response": freq,
+    data = {"procedure": name, "pass": True, "runs": steps, "frequency_response": freq,
             "choices": {"tire": tire, "control": describe_control(control),
                         "speed": f"{speed_kph:g} km/h held by the learnt drive torque",
                         "step": f"{STEP_RATE_DEG_S:g} deg/s ramp to the amplitude giving a_y,ss "
                         f"= {TARGET_AY:g} m/s^2; steady state = mean of the last 1 s of 10 s",
                         "random": f"{random_s:g} s of white noise low-passed at 3 Hz, RMS half "
                         f"the step amplitude, seed {seed}; Welch, 20 s Hann windows",
-                        "steering_ratio": car.steering_ratio},
-            "_runs": runs}
+                        "steering_ratio": car.steering_ratio}}
+    headline = (f"yaw-rate response time {steps[0]['yaw_rate_response_time_s']:.3f} s" if steps
+                else f"yaw-rate resonance {freq['resonance_frequency_hz']:.2f} Hz")
+    return Verdict(name, data, runs, headline=headline)
 
 
 def _frequency_run(car, amp, control, tire, speed_kph, iterations, random_s, seed) -> dict:

@@ -13,6 +13,8 @@ import numpy as np
 
 from ..fileio import atomic_path
 from ..fileio import write_text
+from ..procedures.common import Verdict
+from ..procedures.common import json_ready
 from ..procedures.swd import DISPLACEMENT_MIN_M
 from ..procedures.swd import RATIO_1_00_MAX
 from ..procedures.swd import RATIO_1_75_MAX
@@ -20,25 +22,14 @@ from ..procedures.swd import SIGN
 from .html import CSS
 
 
-def _clean(v):
-    """JSON-safe: non-finite floats become None."""
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _clean(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_clean(x) for x in v]
-    return v
-
-
-def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
+def write_procedure(out: Path, verdict: Verdict, vehicle_name: str) -> list[str]:
     """Write ``verdict`` (from a :data:`fullcar.procedures.PROCEDURES` function) into ``out``;
     returns the file names."""
     from ..plotting import course_figure
     from ..plotting import procedure_figure
 
     out = Path(out)
-    runs = verdict.get("_runs", [])
+    runs = verdict.runs
     files = []
     for rec in runs:
         r = rec.result
@@ -93,9 +84,8 @@ def write_procedure(out: Path, verdict: dict, vehicle_name: str) -> list[str]:
                 (x.result["x"] - approach, x.result["y"]) for x in shown}, out / name,
                 verdict["course"])
             files.append(name)
-    body = {k: v for k, v in verdict.items() if k != "_runs"}
-    body["vehicle"] = vehicle_name
-    write_text(out / "verdict.json", json.dumps(_clean(body), indent=2))
+    body = dict(verdict.data, vehicle=vehicle_name)
+    write_text(out / "verdict.json", json.dumps(json_ready(body), indent=2))
     files.append("verdict.json")
     write_text(out / "index.html", _page(body, files))
     files.append("index.html")
@@ -141,7 +131,7 @@ def _fmvss126_figures(out: Path, v: dict) -> list[str]:
                      title=f"Responsiveness (amplitudes >= 5 A = {5 * v['A_deg']:.0f} deg)")
     worst = _worst(rows, v["mass_class"])
     if worst is not None:
-        rec = next(x for x in v["_runs"] if x.row is worst)
+        rec = next(x for x in v.runs if x.row is worst)
         r = rec.result
         b, c = worst["t_bos_s"], worst["t_cos_s"]
         swd_run_figure(r.time, rec.swa_deg, np.degrees(r["yaw_rate"]), r["ay"],
