@@ -37,6 +37,10 @@ LAYOUT_ARRAYS = {
 }
 """Names the sources give to packed vectors (states, stage inputs, parameters, controller
 vectors, signal rows, records, tables): their last axis is a declared layout."""
+PACKED_TUPLES = {"mem", "_mem", "flags", "mm", "rr"}
+"""Names of the loop's packed tuples (its memory, a named tuple read by field, also as an
+attribute ``self._mem``; its flags, read through FLAG_* constants; the 14-DOF elimination's
+matrix and right-hand side, unpacked): an integer index into one is refused too."""
 
 
 def _modules() -> dict[str, Path]:
@@ -196,8 +200,11 @@ def test_module_size_and_parameter_counts(name):
 def _bare_indices(tree) -> list[str]:
     bad = []
     for node in ast.walk(tree):
-        if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) \
-                and node.value.id in LAYOUT_ARRAYS:
+        target = node.value if isinstance(node, ast.Subscript) else None
+        name = target.id if isinstance(target, ast.Name) else None
+        if isinstance(target, ast.Attribute) and target.attr in PACKED_TUPLES:
+            name = target.attr
+        if name in LAYOUT_ARRAYS or name in PACKED_TUPLES:
             idx = node.slice.elts[-1] if isinstance(node.slice, ast.Tuple) else node.slice
             for sub in ast.walk(idx):
                 if isinstance(sub, ast.Constant) and isinstance(sub.value, int) \
@@ -216,8 +223,9 @@ def test_no_bare_index_into_a_packed_vector(name):
 
 def test_the_bare_index_check_catches_one():
     tree = ast.parse("def f(x, cout, t_new):\n    a = x[13]\n    cout[O_TORQUE + 2] = 0\n"
-                     "    b = t_new[:, 4:6]\n    c = x[XT + i]\n")
-    assert len(_bare_indices(tree)) == 3
+                     "    b = t_new[:, 4:6]\n    c = x[XT + i]\n    d = self._mem[2]\n"
+                     "    flags[1] = 1\n    e = flags[FLAG_STOPPED]\n")
+    assert len(_bare_indices(tree)) == 5
 
 
 def test_the_project_points_nowhere_outside_itself():
@@ -287,3 +295,48 @@ def test_one_run_plan_for_every_entry_point():
         assert name == "fullcar.sim.plan" or not stray, (name, sorted(stray))
     for entry in ("fullcar.sim.runner", "fullcar.sim.stepper"):
         assert {"request", "plan"} <= _calls(ast.parse(MODULES[entry].read_text())), entry
+
+
+def _equation_table() -> list[tuple[str, list[tuple[str, str | None]]]]:
+    """docs/architecture.md's "Where each equation lives": (equation, [(module path, name or
+    None)]) per row, reading each cell's backquoted items in order: ``path.py: name`` sets the
+    module, a bare ``name`` is another one of it, ``path.py`` names a module alone."""
+    text = DOCS.read_text().split("## Where each equation lives", 1)[1].split("\n## ", 1)[0]
+    rows = []
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 3 or cells[0] in ("equation (thesis)", "---"):
+            continue
+        module, items = None, []
+        for token in re.findall(r"`([^`]+)`", cells[2]):
+            if ".py" in token:
+                module, _, name = token.partition(":")
+                module, name = module.strip(), name.strip() or None
+            else:
+                name = token.strip()
+            items.append((module, name))
+        rows.append((cells[0], items))
+    return rows
+
+
+def test_the_equation_table_names_what_exists():
+    """Every module and function (class attribute, or a ``prefix_*`` family) the equation
+    table of docs/architecture.md names exists: the table cannot point at removed code."""
+    import fnmatch
+    import importlib
+
+    rows = _equation_table()
+    assert len(rows) > 25
+    for equation, items in rows:
+        assert items, equation
+        for module, name in items:
+            assert module is not None and (SRC / module).is_file(), (equation, module)
+            if name is None:
+                continue
+            mod = importlib.import_module("fullcar." + module[:-3].replace("/", "."))
+            obj, *attrs = name.split(".")
+            target = getattr(mod, obj, None)
+            assert target is not None, (equation, module, name)
+            for a in attrs:
+                found = fnmatch.filter(dir(target), a)
+                assert found, (equation, module, name)

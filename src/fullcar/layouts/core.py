@@ -131,6 +131,17 @@ class Layout:
         out[f"N_{self.size_name}"] = self.end
         return out
 
+    def constant_docs(self) -> dict[str, str]:
+        """What each of :meth:`constants` indexes, in words (for the generated ``.pyi`` stubs
+        and the docs): the field's description, unit and width."""
+        out = {}
+        for f in self.fields:
+            width = f" x {f.width}" if f.width > 1 else ""
+            unit = f" [{f.unit}]" if f.unit else ""
+            out[f"{self.prefix}{f.name.upper()}"] = f"{self.title}: {f.doc}{unit}{width}"
+        out[f"N_{self.size_name}"] = f"{self.title}: end of the layout (its length from 0)"
+        return out
+
     def export(self, namespace: dict) -> None:
         """Write :meth:`constants` into ``namespace`` (a module's ``globals()``), refusing to
         replace a name that is already there with another value."""

@@ -120,7 +120,7 @@ def rhs_eval(model, tire, x, s, p, tc, lin):
     and solve_ivp."""
     dx = np.empty(x.size)
     aux = np.zeros(N_AUX)
-    rhs(model, x, s, p, tire, tc, lin, dx, aux, False, True)
+    rhs(model, x, s, p, tire, tc, lin, dx, aux, reuse=False, full=True)
     return dx, aux
 
 

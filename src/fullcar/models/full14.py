@@ -281,8 +281,10 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
     m_qq = p[P_JY] + m * hp * hp * cth * cth
     m_rp = 0.0
     m_rq = 0.0
-    mf = (0.0, 0.0, 0.0, 0.0, 0.0)  # front axle roll: (c_v, c_r, c_p, inertia, rhs)
-    mr = (0.0, 0.0, 0.0, 0.0, 0.0)
+    # each axle's roll row, summed over its wheels: its couplings to v, r and p, its inertia,
+    # its velocity-dependent force (front ..._f, rear ..._r)
+    cv_f = cr_f = cp_f = j_f = q_f = 0.0
+    cv_r = cr_r = cp_r = j_r = q_r = 0.0
     for i in range(N_CORNERS):
         mu_ = p[P_MUS + i]
         xi = p[P_XI + i]
@@ -305,21 +307,30 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
         m_vp += mu_ * dr
         m_rp += mu_ * xi * dr
         m_pp += mu_ * dr * dr
-        mode = (-mu_ * er, -mu_ * xi * er, -mu_ * dr * er, mu_ * (er * er + p[P_HT + i] ** 2),
-                mu_ * er * byi)
+        c_v = -mu_ * er
+        c_r = -mu_ * xi * er
+        c_p = -mu_ * dr * er
+        j_ax = mu_ * (er * er + p[P_HT + i] ** 2)
+        q_ax = mu_ * er * byi
         if i < N_FRONT:
-            mf = (mf[0] + mode[0], mf[1] + mode[1], mf[2] + mode[2], mf[3] + mode[3],
-                  mf[4] + mode[4])
+            cv_f += c_v
+            cr_f += c_r
+            cp_f += c_p
+            j_f += j_ax
+            q_f += q_ax
         else:
-            mr = (mr[0] + mode[0], mr[1] + mode[1], mr[2] + mode[2], mr[3] + mode[3],
-                  mr[4] + mode[4])
+            cv_r += c_v
+            cr_r += c_r
+            cp_r += c_p
+            j_r += j_ax
+            q_r += q_ax
     a11, a12, a13, a22, a23, a33 = planar_mass(p)
     mm = (a11, a12, a13, 0.0, a22, a23, m_vp, a33, m_rp, m_pp)
     rr = (rhs_u, rhs_v, rhs_r, rhs_p)
     # eliminate the axle rolls and the body pitch (each couples only to u, v, r, p), then the
     # body roll, and solve the planar block
-    mm, rr = _eliminate(mm, rr, (0.0, mf[0], mf[1], mf[2]), mf[3], q_af + mf[4])
-    mm, rr = _eliminate(mm, rr, (0.0, mr[0], mr[1], mr[2]), mr[3], q_ar + mr[4])
+    mm, rr = _eliminate(mm, rr, (0.0, cv_f, cr_f, cp_f), j_f, q_af + q_f)
+    mm, rr = _eliminate(mm, rr, (0.0, cv_r, cr_r, cp_r), j_r, q_ar + q_r)
     mm, rr = _eliminate(mm, rr, (m_uq, 0.0, m_rq, 0.0), m_qq, rhs_q)
     m11, m12, m13, m14, m22, m23, m24, m33, m34, m44 = mm
     r1, r2, r3, r4 = rr
@@ -331,8 +342,8 @@ def rhs14(x, s, p, tire, tc, dx, aux, reuse=False, full=False):
          m33 - m34 * f3), (r1 - f1 * r4, r2 - f2 * r4, r3 - f3 * r4))
     p_dot = (r4 - m14 * u_dot - m24 * v_dot - m34 * r_dot) / m44
     q_dot = (rhs_q - m_uq * u_dot - m_rq * r_dot) / m_qq
-    omf_dot = (q_af + mf[4] - mf[0] * v_dot - mf[1] * r_dot - mf[2] * p_dot) / mf[3]
-    omr_dot = (q_ar + mr[4] - mr[0] * v_dot - mr[1] * r_dot - mr[2] * p_dot) / mr[3]
+    omf_dot = (q_af + q_f - cv_f * v_dot - cr_f * r_dot - cp_f * p_dot) / j_f
+    omr_dot = (q_ar + q_r - cv_r * v_dot - cr_r * r_dot - cp_r * p_dot) / j_r
     # wheels: axle heave from the sum of the vertical forces, axle roll from the solve
     heave_f = (dx[WU + FL] + dx[WU + FR]) / (p[P_MUS + FL] + p[P_MUS + FR])
     heave_r = (dx[WU + RL] + dx[WU + RR]) / (p[P_MUS + RL] + p[P_MUS + RR])

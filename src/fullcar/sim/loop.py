@@ -6,6 +6,8 @@ of each sample (:mod:`.record`)."""
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 
 from .. import _cache
@@ -48,14 +50,22 @@ def _copy_row(a, i, v):
         a[i, j] = v[j]
 
 
+Memory = namedtuple("Memory", ["work", "cs", "cout", "row", "ref", "flags"])
+"""The loop's memory that persists from sample to sample: the integrator scratch ``work``
+(:data:`~.expstep.Work`), the controllers' memory ``cs`` (N_CSTATE,), their held outputs
+``cout`` (N_COUT,), the signal row ``row`` (N_SIG,), the static suspension deflections ``ref``
+(4,) and ``flags`` (2,) int64 (:data:`FLAG_LIFT`, :data:`FLAG_STOPPED`)."""
+FLAG_LIFT = 0
+"""``flags[FLAG_LIFT]``: samples the wheels have been off the ground (the lift-off check)."""
+FLAG_STOPPED = 1
+"""``flags[FLAG_STOPPED]``: 1 once an event stopped the run."""
+
+
 @njit(cache=True)
 def new_memory(nx):
-    """The loop's memory that persists from sample to sample: (integrator scratch
-    :data:`~.expstep.Work`, controller memory cs (N_CSTATE,), held controller outputs cout
-    (N_COUT,), signal row (N_SIG,), static suspension deflections ref (4,), int64 [lift-off
-    counter, 1 once stopped])."""
-    return (make_work(nx), np.zeros(N_CSTATE), np.zeros(N_COUT), np.empty(N_SIG),
-            np.zeros(N_CORNERS), np.zeros(2, np.int64))
+    """A fresh :data:`Memory` for a state of nx elements."""
+    return Memory(make_work(nx), np.zeros(N_CSTATE), np.zeros(N_COUT), np.empty(N_SIG),
+                  np.zeros(N_CORNERS), np.zeros(2, np.int64))
 
 
 @njit(cache=True)
@@ -74,23 +84,28 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
     dt = settings[SET_DT]
     p, tc, lin, cp = data
     tt, tab = man
-    wk, cs, cout, row, ref, ist = mem
+    wk = mem.work
+    cs = mem.cs
+    cout = mem.cout
+    row = mem.row
+    ref = mem.ref
+    flags = mem.flags
     k1_ = wk.k[0]
     aux = wk.aux
     s = wk.s
     hint = wk.hint
-    lift = ist[0]
+    lift = flags[FLAG_LIFT]
     for k in range(k0, k1):
         t = k * dt
         hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
-        rhs(model, x, s, p, tire, tc, lin, k1_, aux, False, True)
+        rhs(model, x, s, p, tire, tc, lin, k1_, aux, reuse=False, full=True)
         if ctrl != 0:
             fill_row(model, t, x, k1_, aux, cout, p, row)
             control_step(ctrl, k, dt, row, s, cp, cs, cout, tire, tc)
             steer = s[S_STEER]
             hint[0] = stage_inputs(t, tt, tab, hint[0], cout, s)
             # the tire forces stand unless the steer moved (a driver's command)
-            rhs(model, x, s, p, tire, tc, lin, k1_, aux, s[S_STEER] == steer, True)
+            rhs(model, x, s, p, tire, tc, lin, k1_, aux, reuse=s[S_STEER] == steer, full=True)
         fill_row(model, t, x, k1_, aux, cout, p, row)
         if dec > 0 and k % dec == 0:
             _copy_row(out, k // dec, row)
@@ -102,8 +117,8 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
         kind, value, lift = validity(model, x, row, ref, p, settings, lift, dt)
         if kind != EV_NONE:
             stop(rec, kind, t, value, k)
-            ist[0] = lift
-            ist[1] = 1
+            flags[FLAG_LIFT] = lift
+            flags[FLAG_STOPPED] = 1
             return False
         if k == nout - 1:
             break
@@ -113,9 +128,9 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
             ts = t + jsub * h
             if jsub > 0:
                 hint[0] = stage_inputs(ts, tt, tab, hint[0], cout, s)
-                rhs(model, x, s, p, tire, tc, lin, k1_, aux, False, True)
+                rhs(model, x, s, p, tire, tc, lin, k1_, aux, reuse=False, full=True)
             exp_rk4_step(model, tire, x, ts, h, man, cout, p, tc, lin, wk)
-    ist[0] = lift
+    flags[FLAG_LIFT] = lift
     return True
 
 
@@ -126,11 +141,11 @@ def peek_row(cfg, t, x, data, man, mem):
     model = cfg[RC_MODEL]
     p, tc, lin, cp = data
     tt, tab = man
-    wk, cs, cout, row, ref, ist = mem
-    stage_inputs(t, tt, tab, 0, cout, wk.s)
-    rhs(model, x, wk.s, p, cfg[RC_TIRE], tc, lin, wk.k[0], wk.aux, False, True)
-    fill_row(model, t, x, wk.k[0], wk.aux, cout, p, row)
-    return row
+    wk = mem.work
+    stage_inputs(t, tt, tab, 0, mem.cout, wk.s)
+    rhs(model, x, wk.s, p, cfg[RC_TIRE], tc, lin, wk.k[0], wk.aux, reuse=False, full=True)
+    fill_row(model, t, x, wk.k[0], wk.aux, mem.cout, p, mem.row)
+    return mem.row
 
 
 @njit(cache=True)

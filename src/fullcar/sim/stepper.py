@@ -130,7 +130,7 @@ class Stepper:
                     row = peek_row(self._cfg, k * self.dt, self.x, self._data, table,
                                    self._mem)
                     for u in due:
-                        u.sample(k * self.dt, row, self._mem[2])
+                        u.sample(k * self.dt, row, self._mem.cout)
                 ok = advance(k, k + 1, self._cfg, self._settings, self.x, self._data, table,
                              self._mem, out, xout, self._rec)
                 if not ok:

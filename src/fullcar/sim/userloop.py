@@ -44,7 +44,7 @@ def run_python(bound, cfg, settings, X0, P, tc, lin, man, CP, OUT, XOUT, REC) ->
     dt = float(settings[SET_DT])
     for b in range(X0.shape[0]):
         x, mem, data, mn = start_run(b, X0, P, tc, lin, man, CP, OUT, REC, nout)
-        cout = mem[2]
+        cout = mem.cout
         for c in bound:
             c.reset()
         periods = [c.period for c in bound]
@@ -75,7 +75,7 @@ def run_compiled(cfg, settings, X0, P, tc, lin, man, CP, outs, step, user):
     dt = settings[SET_DT]
     for b in range(b0, b1):
         x, mem, data, mn = start_run(b, X0, P, tc, lin, man, CP, OUT, REC, nout)
-        cout = mem[2]
+        cout = mem.cout
         st = ST0[b].copy()
         sig = np.empty(ridx.size)
         o = np.zeros(widx.size)
