@@ -1,6 +1,7 @@
 """Command line: tire figures, run, list, and output-folder safety."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -111,6 +112,21 @@ def test_import_and_help_do_not_import_heavy_libraries():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.split() == ["True", "True"], out.stdout  # the cache folder reached numba
+
+
+def test_import_fullcar_has_no_side_effect_on_numba_or_the_environment():
+    """``import fullcar`` sets no environment variable and leaves numba unimported; the
+    compiled cache is set up by the first module with kernels (fullcar._jit, imported with the
+    first public name that needs it), which points numba at fullcar's folder."""
+    code = ("import os, sys; before = dict(os.environ); import fullcar; "
+            "print(dict(os.environ) == before, 'numba' in sys.modules); "
+            "import fullcar.sim.loop; import numba.core.config as c; "
+            "print(c.CACHE_DIR == os.environ.get('NUMBA_CACHE_DIR') != None, "
+            "'fullcar' in c.CACHE_DIR)")
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=env)
+    assert out.stdout.split() == ["True", "False", "True", "True"], out.stdout
 
 
 def test_public_names_are_the_same_whatever_was_imported_first():

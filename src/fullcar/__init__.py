@@ -13,11 +13,7 @@ This module is the top of the layers (docs/architecture.md): it may import any o
 none of them imports it.
 """
 
-from . import _cache  # noqa: E402
 from ._version import __version__
-
-_cache.configure(__version__)
-
 from .errors import FileError  # noqa: E402
 from .errors import FullcarError  # noqa: E402
 from .errors import InputError  # noqa: E402

@@ -60,10 +60,11 @@ development machine, s (docs/performance.md, cold start)."""
 def is_cold() -> bool:
     """True when the compiled simulation loop of these sources is not in the cache yet (its
     first run compiles it, about :data:`COLD_START_S` s)."""
-    root = _STATE["root"]
-    if root is None:
-        return False
-    return not any(Path(root).rglob("loop.run_single-*.nbi"))
+    if _STATE["root"] is None:  # no kernel imported yet: the folder it will use
+        from ._version import __version__
+
+        configure(__version__)
+    return not any(Path(_STATE["root"]).rglob("loop.run_single-*.nbi"))
 
 
 _NOTICE: dict = {"hook": None}

@@ -31,6 +31,4 @@ __all__ = ["AMC", "CONTROLLERS", "ESC", "RIDE_WEIGHTS", "WRITABLE", "AMCWeights"
            "PointFollower", "PreviewDriver", "SpeedControl", "deterministic_preview",
            "resolve_control"]
 
-from .. import _cache  # noqa: E402
 
-_cache.install_recovery()  # before any kernel of this package loads from the cache (first call)

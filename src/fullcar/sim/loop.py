@@ -10,7 +10,6 @@ from collections import namedtuple
 
 import numpy as np
 
-from .. import _cache
 from .._jit import njit
 from .._jit import prange
 from ..control.step import control_step
@@ -38,8 +37,6 @@ from .record import fill_row
 from .record import init_record
 from .record import stop
 from .record import validity
-
-_cache.install_recovery()  # before any kernel loads from the cache (first call)
 
 
 @njit(cache=True, inline="always")

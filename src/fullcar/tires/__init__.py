@@ -94,6 +94,4 @@ __all__ = ["LINEAR_FIELDS", "TIRE_DOCS", "TIRE_MF", "TIRE_MODELS", "LinearTire",
            "Pacejka89", "linearized", "load_pacejka_coefficients", "resolve_tire",
            "shipped_tires"]
 
-from .. import _cache  # noqa: E402
 
-_cache.install_recovery()  # before any kernel of this package loads from the cache (first call)
