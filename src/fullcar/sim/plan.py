@@ -16,6 +16,7 @@ from dataclasses import field
 import numpy as np
 
 from .._version import __version__
+from ..control import deterministic_preview
 from ..control import resolve_control
 from ..control.protocol import bind_controllers
 from ..control.protocol import split_control
@@ -54,6 +55,7 @@ from .checks import check_torques
 from .checks import distinct
 from .checks import log_decimation
 from .expstep import stiff_rate
+from .inputs import road_velocity_samples
 from .integrators import METHODS
 
 CHUNK = 512
@@ -311,11 +313,23 @@ class RunPlan:
     bound: list
     lin: np.ndarray
     meta: dict = field(default_factory=dict)
+    preview_road: np.ndarray | None = None
 
     @property
     def deterministic(self) -> bool:
         """An AMC previews deterministically: the run needs its preliminary pass."""
         return any(a is not None and a.multipass for a in self.amcs)
+
+    def further_passes(self, run, out, nvalid, dec: int) -> None:
+        """After the first pass ``run(CP)``: the passes the controllers plan for themselves,
+        i.e. the AMC's deterministic preview (:func:`fullcar.control.deterministic_preview`:
+        preliminary pass, tables from its logged moments, the final pass), none otherwise.
+        ``out`` the logged signals (every ``dec``-th sample), ``nvalid`` each run's valid
+        samples."""
+        if self.deterministic:
+            self.meta["preview_passes"] = deterministic_preview(
+                self.amcs, run, self.rebuild, out, nvalid, road=self.preview_road,
+                dt=self.req.dt, dec=dec)
 
     def rebuild(self, tables) -> np.ndarray:
         """The controllers' packed parameters with the AMC's deterministic preview tables."""
@@ -380,5 +394,22 @@ def plan(req: Request, *, stepped: bool = False) -> RunPlan:
             "model": model, "tire": req.tire_spec[0], "control": ctrl_meta,
             "dt": dt, "substeps": "auto" if nsub == 0 else nsub, "method": req.method,
             "slip_speed": req.slip_speed, "version": __version__}
-    return RunPlan(req, nout, P, X0, speeds, settings, nsub, statics, builtin, ctrl_code, CP,
-                   amcs, bound, lin, meta)
+    p = RunPlan(req, nout, P, X0, speeds, settings, nsub, statics, builtin, ctrl_code, CP,
+                amcs, bound, lin, meta)
+    if p.deterministic and not stepped and req.method == "rk4":
+        p.preview_road = _preview_road(req, nout)
+    return p
+
+
+def _preview_road(req: Request, nout: int) -> np.ndarray:
+    """The road velocity (nout, 4) m/s the deterministic preview sees: one road for the whole
+    batch."""
+    roads = []
+    for m in req.mans:
+        road = np.empty((nout, N_CORNERS))
+        road_velocity_samples(m.time, m.table, float(req.dt), road)
+        roads.append(road)
+    if any(not np.array_equal(r, roads[0]) for r in roads[1:]):
+        raise InputError("simulate(): the AMC's deterministic preview needs one road for the "
+                         "whole batch; these maneuvers' roads differ (run them apart)")
+    return roads[-1]

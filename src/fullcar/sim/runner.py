@@ -9,10 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _cache
-from ..control import deterministic_preview
 from ..errors import InputError
 from ..layouts import run as LR
-from ..layouts.plant import N_CORNERS
 from ..layouts.plant import STATE_7H
 from ..layouts.plant import STATE_7V
 from ..layouts.plant import STATE_14
@@ -26,7 +24,6 @@ from ..params import Vehicle
 from ..progress import tick
 from .checks import NX
 from .checks import Limits
-from .inputs import road_velocity_samples
 from .integrators import solve_ivp_run
 from .loop import pad_maneuvers
 from .loop import run_batch
@@ -139,11 +136,10 @@ def _integrate(p: RunPlan):
 
 
 def _run(p: RunPlan):
-    """The compiled loop over the plan (with the deterministic preview's passes)."""
+    """The compiled loop over the plan, then the passes its controllers ask for."""
     req = p.req
-    nb, dt = req.nb, req.dt
-    deterministic = p.deterministic
-    run_dec = req.dec if req.dec > 0 else (4 if deterministic else 0)
+    nb = req.nb
+    run_dec = req.dec if req.dec > 0 else (4 if p.deterministic else 0)
     nrec = 1 if run_dec == 0 else (p.nout - 1) // run_dec + 1
     out = np.empty((nb, nrec, N_SIG))
     xout = np.empty((nb, nrec, _NX[req.model]))
@@ -152,12 +148,9 @@ def _run(p: RunPlan):
                               "ctrl": p.ctrl_code, "nsub": p.nsub, "nout": p.nout,
                               "dec": run_dec}).astype(np.int64)
     run = _runner(p, cfg, (*pad_maneuvers(req.mans), req.mi), (out, xout, rec))
-    road = _preview_road(req, p.nout) if deterministic else None
     _cache.compile_notice()
     run(p.CP)
-    if deterministic:
-        p.meta["preview_passes"] = deterministic_preview(
-            p.amcs, run, p.rebuild, out, rec[:, LR.E_NVALID], road=road, dt=dt, dec=run_dec)
+    p.further_passes(run, out, rec[:, LR.E_NVALID], run_dec)
     return out, xout, rec, req.dec
 
 
@@ -187,19 +180,6 @@ def _runner(p: RunPlan, cfg, man, outputs):
         def run(cp):
             run_batch(cfg, settings, X0, P, tc, lin, man, cp, out, xout, rec)
     return run
-
-
-def _preview_road(req, nout: int) -> np.ndarray:
-    """The road velocity the deterministic preview sees (one road for the whole batch)."""
-    roads = []
-    for m in req.mans:
-        road = np.empty((nout, N_CORNERS))
-        road_velocity_samples(m.time, m.table, float(req.dt), road)
-        roads.append(road)
-    if any(not np.array_equal(r, roads[0]) for r in roads[1:]):
-        raise InputError("simulate(): the AMC's deterministic preview needs one road for the "
-                         "whole batch; these maneuvers' roads differ (run them apart)")
-    return roads[-1]
 
 
 _METRIC_SIGNAL = {"max_abs_roll": "roll", "max_abs_pitch": "pitch",
