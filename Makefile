@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test quick bench lint docs dist venv clean
+.PHONY: demo test quick bench lint docs dist mutate venv clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -36,8 +36,14 @@ dist: $(STAMP)
 	$(BIN)/python -m build --no-isolation --outdir dist .
 	$(BIN)/twine check --strict dist/*
 
+mutate: $(STAMP)
+	$(BIN)/python -m pip install -q "mutmut>=3.2,<4"
+	rm -rf mutants
+	$(BIN)/mutmut run || true
+	$(BIN)/mutmut results
+
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks tools examples
 
 clean:
-	rm -rf $(VENV) report build dist docs/gallery docs/sg_execution_times.rst *.egg-info
+	rm -rf $(VENV) report build dist mutants docs/gallery docs/sg_execution_times.rst *.egg-info

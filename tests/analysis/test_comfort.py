@@ -199,3 +199,75 @@ def test_ride_on_class_c_road_is_in_the_iso_2631_range(neutral):
     assert c["aw_z"] > 3 * max(c["aw_x"], c["aw_y"])
     assert c["a_v"] == pytest.approx(math.sqrt(c["aw_x"] ** 2 + c["aw_y"] ** 2
                                                + c["aw_z"] ** 2))
+    sel = r.time >= 1.0  # each figure is the metric of the seat signal from t_start on
+    for axis, kind in C.AXIS_WEIGHTING.items():
+        a = r[f"seat_a{axis}"][sel]
+        assert c[f"aw_{axis}"] == C.rms(r.time[sel], a, kind)
+        assert c[f"mtvv_{axis}"] == C.mtvv(r.time[sel], a, kind) >= c[f"aw_{axis}"]
+
+
+@pytest.mark.parametrize("burst_at", [0.0, 7.3])
+def test_mtvv_is_the_largest_running_rms_over_tau(burst_at):
+    """MTVV against an independent running RMS of the weighted signal (a convolution with a
+    tau-long box), for a burst at the record's start (the first window counts) and inside it."""
+    t = np.arange(0, 12, 0.005)
+    x = 0.2 * np.sin(2 * np.pi * 3 * t) + np.where(
+        (t >= burst_at) & (t < burst_at + 0.4), 2.0 * np.sin(2 * np.pi * 8 * t), 0.0)
+    for tau in (1.0, 0.25):
+        aw, fs = C.weighted(t, x, "Wk")
+        n = int(round(tau * fs))
+        ref = math.sqrt(np.convolve(aw**2, np.ones(n), mode="valid").max() / n)
+        assert C.mtvv(t, x, "Wk", tau=tau) == pytest.approx(ref, rel=1e-9)
+    # tau the whole record: one window, the RMS itself
+    assert C.mtvv(t, x, "Wk", tau=12.0) == pytest.approx(C.rms(t, x, "Wk"), rel=1e-12)
+
+
+def test_comfort_inputs_are_refused_by_name_at_their_bounds():
+    t = np.arange(0, 1.0, 0.005)
+    x = np.sin(2 * np.pi * 5 * t)
+    assert C.rms(t[:8], x[:8], "Wk") >= 0.0  # 8 samples: the fewest allowed
+    with pytest.raises(fullcar.InputError) as e:
+        C.rms(t[:7], x[:7], "Wk")
+    assert str(e.value) == "comfort: time must be a finite 1-D array of at least 8 samples, s"
+    with pytest.raises(fullcar.InputError, match="at least 8 samples"):
+        C.rms(np.r_[t[:9], np.nan], np.r_[x[:9], 0.0], "Wk")
+    jitter = t.copy()
+    jitter[50] += 0.4e-6 * 0.005  # within the 1e-6 relative tolerance on the sample period
+    assert C.rms(jitter, x, "Wk") == pytest.approx(C.rms(t, x, "Wk"), rel=1e-6)
+    jitter[50] += 2e-6 * 0.005
+    with pytest.raises(fullcar.InputError) as e:
+        C.rms(jitter, x, "Wk")
+    assert str(e.value) == "comfort: time must be uniformly sampled and increasing"
+    with pytest.raises(fullcar.InputError, match="uniformly sampled and increasing"):
+        C.rms(t[::-1], x, "Wk")
+    with pytest.raises(fullcar.InputError) as e:
+        C.rms(t, x[:-1], "Wk")
+    assert str(e.value) == "comfort: accel must be finite and shaped like time"
+    with pytest.raises(fullcar.InputError, match="accel must be finite"):
+        C.rms(t, np.where(t > 0.5, np.inf, x), "Wk")
+    with pytest.raises(fullcar.InputError) as e:
+        C.rms(t, x, "Wz")
+    assert str(e.value).startswith("unknown weighting 'Wz'; valid: ")
+    with pytest.raises(fullcar.InputError) as e:
+        C.mtvv(t, x, "Wk", tau=0.0)
+    assert str(e.value) == "mtvv(): tau = 0.0 s is out of range; allowed (0, 100] s"
+    with pytest.raises(fullcar.InputError, match=r"tau = 100.5 s is out of range"):
+        C.mtvv(t, x, "Wk", tau=100.5)
+    with pytest.raises(fullcar.InputError) as e:
+        C.mtvv(t, x, "Wk", tau=2.0)
+    assert str(e.value) == "mtvv(): the record (1 s) is shorter than tau = 2 s"
+    assert C.mtvv(np.arange(0, 100.0, 0.01), np.sin(np.arange(0, 100.0, 0.01)), "Wk",
+                  tau=100.0) > 0.0  # tau = 100 s: the longest allowed, a record of 100 s
+
+
+def test_a_record_sampled_faster_than_the_filter_rate_is_weighted_as_it_is():
+    """At 4 kHz (above the 2 kHz filter rate: no upsampling) the weighted 5 Hz sine has the
+    analog gain of W_k, and a mean (gravity) is removed, not weighted."""
+    t = np.arange(0, 20, 1 / 4000)
+    x = np.sin(2 * np.pi * 5 * t)
+    aw, fs = C.weighted(t, 9.81 + x, "Wk")
+    assert fs == pytest.approx(4000.0)
+    gain = float(np.abs(C.weighting_gain("Wk", [5.0]))[0])
+    assert np.sqrt(np.mean(aw[int(5 * fs):] ** 2)) == pytest.approx(gain / math.sqrt(2), rel=0.01)
+    assert C.rms(t, 9.81 + x, "Wk") == pytest.approx(C.rms(t, x, "Wk"), rel=1e-9)
+

@@ -170,6 +170,22 @@ def test_every_field_documented():
         assert r["unit"] and r["doc"] and r["range"]
 
 
+def test_parameter_rows_state_each_fields_default_requirement_and_range():
+    """The rows the docs, the site's table and `fullcar list` read: a required field, one with
+    a default, an optional (derived) one; closed, open and half-open ranges."""
+    rows = {r["name"]: r for r in Vehicle.parameters()}
+    assert rows["sprung_mass"] == {"name": "sprung_mass", "symbol": "m", "unit": "kg",
+                                   "doc": "sprung mass", "range": "(0, inf)", "default": None,
+                                   "required": True}
+    assert (rows["friction"]["default"], rows["friction"]["required"],
+            rows["friction"]["range"], rows["friction"]["symbol"]) == (1.0, False, "(0, 3]", "mu")
+    assert (rows["cornering_stiffness_front"]["default"],
+            rows["cornering_stiffness_front"]["required"]) == (None, False)
+    assert rows["cg_to_roll_axis"]["range"] == "[0, 3]"
+    assert rows["max_drive_torque"]["range"] == "[0, inf)"
+    assert rows["roll_centre_height_front"]["range"] == "[-1, 3]"
+
+
 def test_arrays_corner_order(oversteer):
     assert np.array_equal(oversteer.springs, [35e3, 35e3, 30e3, 30e3])
 

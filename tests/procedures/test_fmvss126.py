@@ -41,6 +41,41 @@ def test_amplitude_series_examples():
     s50 = amplitude_series(50.0)
     assert s50[:2] == [75.0, 100.0] and s50[-2:] == [275.0, 300.0]
     assert amplitude_series(46.2)[-1] == 300.0  # 6.5 A = 300.3 > 300
+    s42 = amplitude_series(42.0)  # 6.5 A = 273 (between 270 and 300): the last run is 6.5 A
+    assert s42[-1] == 273.0 and s42[-2] == 252.0
+    s_near = amplitude_series(539.0 / 13.0)  # a step lands 0.5 deg below the last (270)
+    assert s_near[-2:] == [269.5, 270.0]
+    assert amplitude_series(18.4)[:3] == [27.6, 36.8, 46.0]  # not rounded to whole degrees
+
+
+def test_profile_and_series_refuse_bad_arguments_by_name():
+    for bad in (0.0, -5.0, 1000.5):
+        with pytest.raises(fullcar.InputError) as e:
+            swd_profile(0.1, bad)
+        assert str(e.value) == (f"swd_profile(): amplitude_deg = {bad!r} deg is out of range; "
+                                "allowed (0, 1000] deg")
+    assert swd_profile(S.PERIOD_S / 4, 0.5)[()] == pytest.approx(0.5)  # small amplitudes pass
+    assert swd_profile(S.PERIOD_S / 4, 1000.0)[()] == pytest.approx(1000.0)
+    with pytest.raises(fullcar.InputError) as e:
+        swd_profile(0.1, 10.0, "left")
+    assert str(e.value) == "unknown direction 'left'; valid: ccw, cw"
+    with pytest.raises(fullcar.InputError) as e:
+        amplitude_series(0.0)
+    assert str(e.value) == "amplitude_series(): A = 0.0 deg is out of range; allowed (0, 300] deg"
+    assert amplitude_series(300.0) == [300.0]
+
+
+def test_a_judged_row_carries_the_regulations_quantities():
+    m = S.SWDMetrics(t_bos_s=1.2, t_cos_s=2.4, yaw_rate_peak_deg_s=30.0, ratio_cos_1_00=0.2,
+                     ratio_cos_1_75=0.1, lateral_displacement_m=2.0)
+    row = S.judge_swd(m, 100.0, 20.0, "ccw")
+    assert {k: row[k] for k in ("direction", "amplitude_deg", "t_bos_s", "t_cos_s",
+                                "ratio_cos_1_00", "ratio_cos_1_75", "lateral_displacement_m")} \
+        == {"direction": "ccw", "amplitude_deg": 100.0, "t_bos_s": 1.2, "t_cos_s": 2.4,
+            "ratio_cos_1_00": 0.2, "ratio_cos_1_75": 0.1, "lateral_displacement_m": 2.0}
+    assert row["yaw_rate_peak_rad_s"] == pytest.approx(math.radians(30.0)) and row["pass"]
+    assert row["responsiveness_applies"] and S.judge_swd(m, 99.9, 20.0, "ccw")[
+        "responsiveness_applies"] is False  # from 5 A = 100 deg on
 
 
 

@@ -26,6 +26,7 @@ from .common import RunRecord
 from .common import Verdict
 from .common import held_speed_runs
 from .common import road_wheel_table
+from .swd import RESPONSE_FILTER_HZ
 from .swd import SIGN
 from .swd import T3
 from .swd import amplitude_series
@@ -42,8 +43,6 @@ for every preset; the run ends there or at the window's top when ``end_g`` says 
 LIGHT_VEHICLE_MAX_KG = 3500.0
 """Vehicles up to this mass (GVWR) must also meet the lateral displacement of 1.83 m (1.52 m
 above it), kg (S5.2.3)."""
-AY_FILTER_HZ = 6.0
-"""The regulation's phaseless low-pass on the lateral acceleration, Hz."""
 
 
 def sis_run(car: Vehicle, direction: str, control, tire, end_g: float, iterations: int,
@@ -73,7 +72,7 @@ def sis_a(r, swa_deg, g: float, window_g=(0.2, 0.4)) -> dict:
     regression of |swa| on |a_y| (a_y filtered by the 6 Hz phaseless filter) over ``window_g``
     (g), up to the first time |a_y| reaches the window's top; rounded to 0.1 deg."""
     lo, hi = window_g
-    ay = np.abs(phaseless(r["ay"], 1.0 / DT, AY_FILTER_HZ))
+    ay = np.abs(phaseless(r["ay"], 1.0 / DT, RESPONSE_FILTER_HZ))
     top = int(np.argmax(ay >= hi * g)) if (ay >= hi * g).any() else None
     if top is None:
         raise InputError(f"SIS: |a_y| never reaches {hi:g} g (peak {ay.max() / g:.3f} g); the "

@@ -26,6 +26,7 @@ from .common import LEAD_S
 from .common import RunRecord
 from .common import Verdict
 from .fmvss126 import sis_runs
+from .swd import RESPONSE_FILTER_HZ
 from .swd import phaseless
 
 SPEED_KPH = 100.0
@@ -47,7 +48,7 @@ def gradients(r, swa_deg, car: Vehicle, speed: float, window=LINEAR_RANGE) -> di
     (deg), |beta| and |roll| (deg) on |a_y|; the understeer gradient U = (1 / i_s)
     d(delta_H)/d(a_y) - L / v^2 (deg/(m/s^2) and deg/g; ``speed`` inf drops the L / v^2
     term); a_y,max (m/s^2) and what ended it."""
-    ay = np.abs(phaseless(r["ay"], 1.0 / DT, 6.0))
+    ay = np.abs(phaseless(r["ay"], 1.0 / DT, RESPONSE_FILTER_HZ))
     lo, hi = window
     above = np.nonzero(ay >= hi)[0]
     if above.size == 0:

@@ -36,6 +36,12 @@ SECOND_PEAK_MIN_DEG_S = 1.0
 peak and this many deg/s (the regulation presumes a peak; docs/procedures.md)."""
 DISPLACEMENT_MIN_M = {"light": 1.83, "heavy": 1.52}
 """Responsiveness limit by mass: GVWR <= 3,500 kg ("light") or above."""
+STEER_FILTER_HZ = 10.0
+"""Cut-off of the regulation's phaseless low-pass (:func:`phaseless`) on the steering-wheel
+angle, Hz (docs/procedures.md, "Processing")."""
+RESPONSE_FILTER_HZ = 6.0
+"""The same on the yaw rate and the lateral acceleration, Hz (also the SIS's a_y, and ISO
+4138's)."""
 
 
 def swd_profile(t, amplitude_deg: float, direction: str = "ccw") -> np.ndarray:
@@ -108,7 +114,9 @@ def process_swd(time, swa_deg, yaw_rate_deg_s, ay_mps2, direction: str,
     fs = 1.0 / float(np.mean(np.diff(t)))
     sw, yr, ay = (np.asarray(v, dtype=float) for v in (swa_deg, yaw_rate_deg_s, ay_mps2))
     if filter_signals:
-        sw, yr, ay = phaseless(sw, fs, 10.0), phaseless(yr, fs, 6.0), phaseless(ay, fs, 6.0)
+        sw = phaseless(sw, fs, STEER_FILTER_HZ)
+        yr = phaseless(yr, fs, RESPONSE_FILTER_HZ)
+        ay = phaseless(ay, fs, RESPONSE_FILTER_HZ)
     rate = np.convolve(np.gradient(sw, t), np.ones(max(1, round(0.1 * fs))) / round(0.1 * fs),
                        mode="same")
     fast = np.abs(rate) > 75.0

@@ -166,14 +166,14 @@ def exp_rk4_step(model, tire, x, ts, h, man, cout, p, tc, lin, wk):
     Exponential RK4 (Krogstad 2005) on the wheels' slip coordinates sigma with the linear part
     -lambda_i (:func:`~fullcar.models.dispatch.spin_modes`); classic RK4 (eqs. 83-84) on every
     other state, which is the same method with a zero linear part; the wheel speeds of each
-    stage follow from its sigma and the stage's u, v, r. The maneuver man = (tt, tab) is
-    interpolated at every stage time, the commands cout held.
+    stage follow from its sigma and the stage's u, v, r. The maneuver ``man``
+    (:data:`~.inputs.Table`) is interpolated at every stage time, the commands cout held.
 
     On entry ``wk.k[0]`` = x'(x, ts) from a first-stage evaluation (``full=True``: wk.aux holds
     its tire slopes) and ``wk.s`` the stage inputs at ts; wk is the loop's scratch
     (:data:`Work`).
     """
-    tt, tab = man
+    tt, tab = man.time, man.rows
     xt = wk.xt
     k = wk.k
     s = wk.s

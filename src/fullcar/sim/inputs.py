@@ -3,6 +3,8 @@ vector a right-hand side reads, compiled."""
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 
 from .._jit import njit
@@ -26,6 +28,10 @@ from ..layouts.plant import S_MY
 from ..layouts.plant import S_ROADV
 from ..layouts.plant import S_STEER
 from ..layouts.plant import S_TORQUE
+
+Table = namedtuple("Table", ["time", "rows"])
+"""A maneuver as the loop reads it: sample times ``time`` (nk,) s and the input rows ``rows``
+(nk, N_INPUT, ``IN_*`` columns), interpolated linearly between rows."""
 
 
 @njit(cache=True, inline="always")

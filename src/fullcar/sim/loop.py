@@ -30,6 +30,7 @@ from ..models.dispatch import rhs
 from .expstep import auto_substeps
 from .expstep import exp_rk4_step
 from .expstep import make_work
+from .inputs import Table
 from .inputs import stage_inputs
 from .record import EV_NONE
 from .record import accumulate
@@ -47,6 +48,14 @@ def _copy_row(a, i, v):
         a[i, j] = v[j]
 
 
+RunData = namedtuple("RunData", ["p", "tc", "lin", "cp"])
+"""What a run reads besides its state: the packed vehicle ``p`` (N_PARAM,), the tire
+coefficients ``tc``, the linear vertical plant ``lin`` (7dof-v) and the controllers' packed
+parameters ``cp``."""
+Tables = namedtuple("Tables", ["time", "rows", "index"])
+"""A batch's maneuvers for :func:`run_batch`: the padded times (nm, nk) and input rows
+(nm, nk, N_INPUT) of :func:`pad_maneuvers`, and ``index`` (nb,) int64, the maneuver of each
+run."""
 Memory = namedtuple("Memory", ["work", "cs", "cout", "row", "ref", "flags"])
 """The loop's memory that persists from sample to sample: the integrator scratch ``work``
 (:data:`~.expstep.Work`), the controllers' memory ``cs`` (N_CSTATE,), their held outputs
@@ -70,7 +79,7 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
     """Samples k0 .. k1 - 1 of a run: at each, the stage inputs, the controllers, the record
     (every ``dec``-th row into out / xout, the metrics into rec) and the validity checks; then
     the state x (in place) is integrated to the next sample (not after the run's last sample,
-    ``nout`` - 1). ``data`` = (p, tc, lin, cp), ``man`` = (tt, tab), ``mem`` from
+    ``nout`` - 1). ``data`` a :data:`RunData`, ``man`` a :data:`~.inputs.Table`, ``mem`` from
     :func:`new_memory`. Returns False once an event stopped the run (recorded in rec)."""
     model = cfg[RC_MODEL]
     tire = cfg[RC_TIRE]
@@ -79,8 +88,8 @@ def advance(k0, k1, cfg, settings, x, data, man, mem, out, xout, rec):
     nout = cfg[RC_NOUT]
     dec = cfg[RC_DEC]
     dt = settings[SET_DT]
-    p, tc, lin, cp = data
-    tt, tab = man
+    p, tc, lin, cp = data.p, data.tc, data.lin, data.cp
+    tt, tab = man.time, man.rows
     wk = mem.work
     cs = mem.cs
     cout = mem.cout
@@ -136,8 +145,8 @@ def peek_row(cfg, t, x, data, man, mem):
     """The signal row at time t (s) of state x with the held controller outputs, without
     advancing anything (the outputs a co-simulation reports between steps); in mem's row."""
     model = cfg[RC_MODEL]
-    p, tc, lin, cp = data
-    tt, tab = man
+    p, tc, lin = data.p, data.tc, data.lin
+    tt, tab = man.time, man.rows
     wk = mem.work
     stage_inputs(t, tt, tab, 0, mem.cout, wk.s)
     rhs(model, x, wk.s, p, cfg[RC_TIRE], tc, lin, wk.k[0], wk.aux, reuse=False, full=True)
@@ -162,7 +171,7 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
     x = x0.copy()
     init_record(rec, cfg[RC_NOUT])
     out[:] = np.nan
-    advance(0, cfg[RC_NOUT], cfg, settings, x, (p, tc, lin, cp), (tt, tab),
+    advance(0, cfg[RC_NOUT], cfg, settings, x, RunData(p, tc, lin, cp), Table(tt, tab),
             new_memory(x0.size), out, xout, rec)
 
 
@@ -170,11 +179,10 @@ def run_single(cfg, settings, x0, p, tc, lin, tt, tab, cp, out, xout, rec):
 def run_batch(cfg, settings, X0, P, tc, lin, man, CP, OUT, XOUT, REC):
     """:func:`run_single` for every row of X0 (nb, nx) with parameters P (nb, N_PARAM) and
     controller parameters CP (nb, ncp), in parallel; outputs OUT (nb, nrec, N_SIG), XOUT (nb,
-    nrec, nx), REC (nb, N_RECORD). ``man`` = (TT (nm, nk), TAB (nm, nk, N_INPUT), MI (nb,)
-    int64): the maneuver tables, padded to a common row count (:func:`pad_maneuvers`), and the
-    maneuver of each run. Each run is independent and deterministic, so the results do not
-    depend on the thread count."""
-    tt_all, tab_all, mi = man
+    nrec, nx), REC (nb, N_RECORD). ``man``: the :data:`Tables` of the batch's maneuvers, padded
+    to a common row count (:func:`pad_maneuvers`), and the maneuver of each run. Each run is
+    independent and deterministic, so the results do not depend on the thread count."""
+    tt_all, tab_all, mi = man.time, man.rows, man.index
     for b in prange(X0.shape[0]):
         m = mi[b]
         run_single(cfg, settings, X0[b], P[b], tc, lin, tt_all[m], tab_all[m], CP[b], OUT[b],

@@ -25,6 +25,7 @@ from ..progress import tick
 from .checks import NX
 from .checks import Limits
 from .integrators import solve_ivp_run
+from .loop import Tables
 from .loop import pad_maneuvers
 from .loop import run_batch
 from .loop import run_single
@@ -147,7 +148,7 @@ def _run(p: RunPlan):
     cfg = LR.RUN_CONFIG.pack({"model": MODELS[req.model], "tire": req.tire_spec[1],
                               "ctrl": p.ctrl_code, "nsub": p.nsub, "nout": p.nout,
                               "dec": run_dec}).astype(np.int64)
-    run = _runner(p, cfg, (*pad_maneuvers(req.mans), req.mi), (out, xout, rec))
+    run = _runner(p, cfg, Tables(*pad_maneuvers(req.mans), req.mi), (out, xout, rec))
     _cache.compile_notice()
     run(p.CP)
     p.further_passes(run, out, rec[:, LR.E_NVALID], run_dec)
@@ -173,7 +174,7 @@ def _runner(p: RunPlan, cfg, man, outputs):
             run_python(bound, cfg, settings, X0, P, tc, lin, man, cp, out, xout, rec)
     elif req.nb == 1:  # run_batch's body: a first run compiles no parallel wrapper (~7 s)
         def run(cp, b=0):
-            tt_all, tab_all, mi = man
+            tt_all, tab_all, mi = man.time, man.rows, man.index
             run_single(cfg, settings, X0[b], P[b], tc, lin, tt_all[mi[b]], tab_all[mi[b]],
                        cp[b], out[b], xout[b], rec[b])
     else:

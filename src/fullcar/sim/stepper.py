@@ -25,6 +25,8 @@ from ..models.dispatch import MODELS
 from ..params import Vehicle
 from .checks import NX
 from .checks import Limits
+from .inputs import Table
+from .loop import RunData
 from .loop import advance
 from .loop import new_memory
 from .loop import peek_row
@@ -79,7 +81,7 @@ class Stepper:
         self._cfg = LR.RUN_CONFIG.pack({"model": MODELS[model], "tire": code, "ctrl": ctrl,
                                         "nsub": 0, "nout": FOREVER, "dec": 0}).astype(np.int64)
         (params,) = cp
-        self._data = (p.P[0], req.tire_spec[2].coefficients, p.lin, params)
+        self._data = RunData(p.P[0], req.tire_spec[2].coefficients, p.lin, params)
         self.x = x0.copy()
         self._mem = new_memory(self.x.size)
         self._rec = np.empty(LR.N_RECORD)
@@ -113,7 +115,7 @@ class Stepper:
         t0 = self.time
         first = self._row.copy()
         first[IN_ROAD : IN_ROAD + N_CORNERS] = self._road0
-        return (np.array([t0, t0 + max(n, 1) * self.dt]), np.vstack([first, self._row]))
+        return Table(np.array([t0, t0 + max(n, 1) * self.dt]), np.vstack([first, self._row]))
 
     def step(self, n: int) -> None:
         """Advance n >= 1 samples with the held inputs."""
@@ -152,7 +154,7 @@ class Stepper:
         held = self._row.copy()
         held[IN_ROAD : IN_ROAD + N_CORNERS] = self._road0  # now, the road is where it was
         rows = np.vstack([held, held])
-        return peek_row(self._cfg, self.time, self.x, self._data, (tt, rows), self._mem).copy()
+        return peek_row(self._cfg, self.time, self.x, self._data, Table(tt, rows), self._mem).copy()
 
     def signal(self, name: str) -> float:
         """One signal at the current time, by name (``yaw_rate``, ``fz_fl``, ...)."""

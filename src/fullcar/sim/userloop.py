@@ -18,6 +18,8 @@ import numpy as np
 from .._jit import njit
 from ..layouts.run import RC_NOUT
 from ..layouts.run import SET_DT
+from .inputs import Table
+from .loop import RunData
 from .loop import advance
 from .loop import new_memory
 from .loop import peek_row
@@ -26,14 +28,15 @@ from .record import init_record
 
 @njit(cache=True)
 def start_run(b, X0, P, tc, lin, man, CP, OUT, REC, nout):
-    """Run b of a batch made ready: (its state x, a fresh loop memory (:func:`~.loop.new_memory`),
-    its data (p, tc, lin, cp), its maneuver (tt, tab)), its record initialised and its log
-    rows NaN."""
-    tt_all, tab_all, mi = man
+    """Run b of a batch made ready: (its state x, a fresh loop memory
+    (:func:`~.loop.new_memory`), its :data:`~.loop.RunData`, its maneuver
+    :data:`~.inputs.Table`), its record initialised and its log rows NaN."""
+    tt_all, tab_all, mi = man.time, man.rows, man.index
     x = X0[b].copy()
     init_record(REC[b], nout)
     OUT[b][:] = np.nan
-    return x, new_memory(x.size), (P[b], tc, lin, CP[b]), (tt_all[mi[b]], tab_all[mi[b]])
+    return (x, new_memory(x.size), RunData(P[b], tc, lin, CP[b]),
+            Table(tt_all[mi[b]], tab_all[mi[b]]))
 
 
 def run_python(bound, cfg, settings, X0, P, tc, lin, man, CP, OUT, XOUT, REC) -> None:

@@ -21,7 +21,7 @@ from pythonfmu import FmuBuilder  # noqa: E402
 
 from fullcar.fmu import FMUController  # noqa: E402
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 sys.path.insert(0, str(EXAMPLES))
 from pid_yaw import PIDYaw  # noqa: E402
 

@@ -138,7 +138,7 @@ def test_reset_repeats_and_two_instances_keep_apart(fmu):
 
 
 def test_a_c_host_runs_two_instances(fmu, tmp_path):
-    """A minimal FMI host in C (tests/fmu/host.c), one process, as a driving simulator would
+    """A minimal FMI host in C (host.c beside this file), one process, as a driving simulator would
     load it: run, reset and rerun identical; two instances stepped in turn each equal to their
     own single run."""
     import os
@@ -154,7 +154,7 @@ def test_a_c_host_runs_two_instances(fmu, tmp_path):
     import fmpy as fm
 
     host = tmp_path / "host"
-    src = Path(__file__).parent / "fmu" / "host.c"
+    src = Path(__file__).parent / "host.c"
     subprocess.run([gcc, "-O1", f"-I{Path(fm.__file__).parent / 'c-code'}", str(src), "-o",
                     str(host), "-ldl"], check=True)
     _, md, unzipped = fmu
