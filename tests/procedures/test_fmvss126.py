@@ -109,6 +109,26 @@ def test_swd_metrics_on_analytic_signals(direction):
 
 
 @pytest.mark.parametrize("direction", ["ccw", "cw"])
+def test_offsets_before_the_steer_are_zeroed_out(direction):
+    """A steering-wheel, yaw-rate and a_y offset (a sensor zero error) over the straight lead:
+    the processing re-zeroes each signal by its mean over the 1 s before the steer starts, so
+    every metric equals the one of the same run without the offsets."""
+    lead, amp, dt = 1.5, 120.0, 0.001
+    t = np.arange(0, 6.5, dt)
+    s = S.SIGN[direction]
+    sw = swd_profile(t - lead, amp, direction)
+    t_r, t_p = lead + S.PERIOD_S / 2, lead + 1.6
+    yr = np.where(t < t_r, 0.0, -s * 40.0 * np.sin(0.5 * math.pi * (t - t_r) / (t_p - t_r)))
+    yr = np.where(t >= t_p, -s * 40.0 * np.exp(-(t - t_p) / 0.8), yr)
+    ay = np.where(t >= lead, s * 3.0 * (t - lead), 0.0)
+    clean = process_swd(t, sw, yr, ay, direction, filter_signals=False)
+    shifted = process_swd(t, sw + 0.8, yr + 1.5, ay - 0.3, direction, filter_signals=False)
+    for f in dataclasses.fields(S.SWDMetrics):
+        assert getattr(shifted, f.name) == pytest.approx(getattr(clean, f.name), rel=1e-9,
+                                                         abs=1e-9), f.name
+
+
+@pytest.mark.parametrize("direction", ["ccw", "cw"])
 def test_a_run_without_a_second_peak_is_not_judged(direction):
     """A car that keeps yawing the first way after the steer reverses (a spin, or locked
     wheels) has a 'second peak' of almost nothing: 0.02 deg/s here, then 37 deg/s the first way

@@ -36,6 +36,10 @@ SECOND_PEAK_MIN_DEG_S = 1.0
 peak and this many deg/s (the regulation presumes a peak; docs/procedures.md)."""
 DISPLACEMENT_MIN_M = {"light": 1.83, "heavy": 1.52}
 """Responsiveness limit by mass: GVWR <= 3,500 kg ("light") or above."""
+COS_ZERO_TOLERANCE_DEG = 1e-6
+"""COS is where the steer, back from the second lobe, crosses zero; a steer that comes back to
+within this of zero and stays there without crossing (rounding after re-zeroing an offset)
+reaches zero where it comes within it, deg."""
 STEER_FILTER_HZ = 10.0
 """Cut-off of the regulation's phaseless low-pass (:func:`phaseless`) on the steering-wheel
 angle, Hz (docs/procedures.md, "Processing")."""
@@ -141,6 +145,9 @@ def process_swd(time, swa_deg, yaw_rate_deg_s, ay_mps2, direction: str,
     # COS: after the dwell the steer returns (from the second lobe's side, -s) to zero
     i_dwell = i_bos + int(np.argmax(-s * sw[i_bos:]))  # deepest point of the second lobe
     t_cos = _cross(t, -s * sw, 0.0, i_dwell, rising=False)
+    if not math.isfinite(t_cos):  # back at zero from above without crossing it (a re-zeroed
+        # ideal steer lands within rounding of zero and stays): where it reaches zero
+        t_cos = _cross(t, -s * sw, COS_ZERO_TOLERANCE_DEG, i_dwell, rising=False)
     # second peak: the first local extremum of the yaw rate in the second lobe's direction
     # after the steer reverses (sign change of the steer)
     t_rev = _cross(t, s * sw, 0.0, i_bos, rising=False)
