@@ -205,6 +205,7 @@ def test_the_step_after_a_driver_sample_uses_the_new_steer():
     from fullcar.params.packed import pack_vehicle
     from fullcar.sim.expstep import exp_rk4_step
     from fullcar.sim.expstep import make_work
+    from fullcar.sim.inputs import Table
     from fullcar.sim.inputs import stage_inputs
     from fullcar.sim.loop import pad_maneuvers
     from fullcar.tires.kernels import TIRE_COMBINED
@@ -230,7 +231,8 @@ def test_the_step_after_a_driver_sample_uses_the_new_steer():
         wk = make_work(27)
         x = np.ascontiguousarray(r.states[k]).copy()
         stage_inputs(k * dt, tt[0], tab[0], 0, cout, wk.s)
-        rhs(LP.MODEL_14, x, wk.s, p, TIRE_COMBINED, tc, lin, wk.k[0], wk.aux, False, True)
-        exp_rk4_step(LP.MODEL_14, TIRE_COMBINED, x, k * dt, dt, (tt[0], tab[0]), cout, p, tc,
-                     lin, wk)
+        rhs(LP.MODEL_14, x, wk.s, p, TIRE_COMBINED, tc, lin, wk.k[0], wk.aux, reuse=False,
+            full=True)
+        exp_rk4_step(LP.MODEL_14, TIRE_COMBINED, x, k * dt, dt, Table(tt[0], tab[0]), cout, p,
+                     tc, lin, wk)
         assert np.array_equal(x, r.states[k + 1]), k

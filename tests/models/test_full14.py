@@ -166,6 +166,7 @@ def test_nan_state_stops_with_event(neutral):
     from fullcar.layouts.plant import U
     from fullcar.layouts.signals import N_SIG
     from fullcar.models.dispatch import MODEL_14
+    from fullcar.sim.loop import Tables
     from fullcar.sim.loop import pad_maneuvers
     from fullcar.sim.loop import run_batch
     from fullcar.tires import TIRE_PACEJKA
@@ -184,7 +185,8 @@ def test_nan_state_stops_with_event(neutral):
                                          lat_coef=0.0, rate0=80.0, stab=2.5))
     run_batch(cfg, settings, x0[None], pack_vehicle(neutral)[None],
               fullcar.Pacejka89().coefficients, np.zeros((1, 1)),
-              (*pad_maneuvers([m]), np.zeros(1, np.int64)), np.zeros((1, 1)), out, xout, rec)
+              Tables(*pad_maneuvers([m]), np.zeros(1, np.int64)), np.zeros((1, 1)), out, xout,
+              rec)
     assert rec[0, LR.E_KIND] == LR.EV_NAN and rec[0, LR.E_TIME] == 0.0
     assert int(rec[0, LR.E_VALUE]) == U and rec[0, LR.E_NVALID] == 1
 
