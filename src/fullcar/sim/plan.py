@@ -9,6 +9,7 @@ runner executes a plan; the stepper advances one.
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from dataclasses import field
@@ -20,6 +21,7 @@ from ..control import deterministic_preview
 from ..control import resolve_control
 from ..control.protocol import bind_controllers
 from ..control.protocol import split_control
+from ..control.resolve import controllers_for
 from ..control.resolve import written_by
 from ..errors import Bound
 from ..errors import InputError
@@ -343,8 +345,6 @@ def stepped_controllers(control, vehicle):
     """The controllers of a name for a stepped run, as :func:`fullcar.simulate` reads the name,
     except that an AMC with the deterministic preview (which needs the whole maneuver in
     advance) previews by the rate of change instead."""
-    from ..control.resolve import controllers_for
-
     if control in (None, "none"):
         return None
     if isinstance(control, str) and "amc" in control:
@@ -354,8 +354,6 @@ def stepped_controllers(control, vehicle):
 
 def _rate_preview(amc):
     """The same AMC previewing by the rate of change."""
-    import copy
-
     c = copy.copy(amc)
     c.preview = "rate"
     return c

@@ -23,6 +23,7 @@ from ..layouts.signals import N_SIG
 from ..maneuvers import straight
 from ..models.dispatch import MODELS
 from ..params import Vehicle
+from .checks import DT
 from .checks import NX
 from .checks import Limits
 from .inputs import Table
@@ -58,7 +59,7 @@ class Stepper:
                              f"{type(vehicle).__name__}")
         if model not in MODELS:
             raise InputError(f"Stepper: model must be one of {', '.join(MODELS)}, got {model!r}")
-        self.dt = Bound(0, 0.05, "s", lo_open=True).check("dt", dt, "Stepper")
+        self.dt = DT.check("dt", dt, "Stepper")  # simulate's sample-period bound
         speed = Bound(0, 100, "m/s").check("speed", speed, "Stepper")
         # the plan simulate makes for one run of a straight maneuver at this speed (the same
         # packed vehicle, initial state, settings and controllers; the AMC measures from the
