@@ -18,10 +18,10 @@ demo: $(STAMP)
 	$(BIN)/fullcar reproduce --out report --force
 
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
 
 quick: $(STAMP)
-	$(BIN)/python -m pytest -m quick
+	$(BIN)/python -m pytest -n auto -m quick
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -103,6 +103,30 @@ def tire_lanes():
              f"{t_l * 1e9:6.0f} / {t_s * 1e9:4.0f} ns per 4 tires  (x{t_s / t_l:.1f})")
 
 
+def preview_passes(car, man) -> None:
+    """The deterministic preview (its preliminary pass at the run's sample, 10 ms, 20 ms)
+    against a one-pass run (the held preview), per simulated second, interleaved."""
+    from fullcar.control import ConstrainedAMC
+    from fullcar.control import DeterministicPreview
+
+    inis = [{"yaw_rate": w} for w in np.linspace(-0.3, 0.3, 400)]
+    cases = [("one pass (hold)", "hold")] + [
+        (f"deterministic, preliminary {lab}", DeterministicPreview(preliminary_sample_s=s))
+        for lab, s in (("at dt", 0.0), ("10 ms", 0.01), ("20 ms", 0.02))]
+    cost = {lab: float("inf") for lab, _ in cases}
+    for _ in range(2):
+        for lab, p in cases:
+            t0 = time.perf_counter()
+            res = fullcar.simulate(car, man, tire="combined", initial=inis, log="metrics",
+                                   control=[ESC(car), ConstrainedAMC(car, preview=p)])
+            t = time.perf_counter() - t0
+            cost[lab] = min(cost[lab], t / sum(r.metrics["final_time"] for r in res))
+    base = cost[cases[0][0]]
+    for lab, _ in cases:
+        line(f"ESC+AMC 400 runs, {lab}", f"{cost[lab] * 1e3:8.3f} ms per vehicle-s  "
+             f"x{cost[lab] / base:.2f} the one-pass run")
+
+
 def user_controllers(car, man) -> None:
     """Users' controllers (examples/) against the built-in ESC: the same batch of 10 s runs,
     the compiled ones at 1,681 runs, the Python one at 100 (it returns to Python per sample)."""
@@ -209,6 +233,7 @@ def main() -> None:
         if 2 in times:
             line(f"{label}: parallel efficiency 1 -> 2 threads",
                  f"{times[1] / (2 * times[2]) * 100:7.1f} %")
+    preview_passes(car, man)
     user_controllers(car, man)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     line("peak resident memory so far (incl. 10,000-run metrics batch)", f"{rss:8.0f} MB")

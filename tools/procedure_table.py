@@ -1,7 +1,9 @@
 """The preset tables of docs/procedures.md and the README: FMVSS 126 on every preset with no
 control, the thesis's ESC law (`esc-smc`) and the production ESC (`esc`); ISO 3888-2 and ISO 4138
-on the realistic presets, passive and with the production ESC (combined-slip tires).
-Run: python tools/procedure_table.py [fmvss126] [iso] (a few minutes on 2 cores)."""
+on the realistic presets, passive and with the production ESC (combined-slip tires); ISO 3888-1
+and -2 on every preset with the point-mass bound, and the ISO 3888 driver sensitivity.
+Run: python tools/procedure_table.py [fmvss126] [iso] [lanes] [drivers] (a few minutes on 2
+cores)."""
 
 from __future__ import annotations
 
@@ -45,14 +47,66 @@ def iso_rows() -> None:
         for control in (None, "esc"):
             lc = iso3888(car, part=2, control=control)
             ss = iso4138(car, control=control)
-            print(f"| {name} | {control or 'none'} | {lc['highest_speed_kph']} | "
+            print(f"| {name} | {control or 'none'} | {_lane(lc)} | "
                   f"{ss['understeer_gradient_deg_per_g']:.2f} | {ss['ay_max_mps2']:.2f} |",
                   flush=True)
 
 
+def _lane(v) -> str:
+    best = v["highest_speed_kph"]
+    below = [r for r in v["runs"] if not r["pass"] and best is not None
+             and r["speed_kph"] < best]
+    mark = f" ({len(below)} failure(s) below)" if below else ""
+    return ("none" if best is None else
+            f"{best:.1f} ({100 * v['fraction_of_bound']:.0f} %){mark}")
+
+
+def lane_rows() -> None:
+    print("| preset | ISO 3888-2 bound [km/h] | -2 passive | -2 ESC | ISO 3888-1 bound [km/h] "
+          "| -1 passive | -1 ESC |")
+    print("|---|---|---|---|---|---|---|")
+    for name in PRESETS:
+        car = fullcar.vehicle(name)
+        cells = []
+        for part in (2, 1):
+            runs = [iso3888(car, part=part, control=c) for c in (None, "esc")]
+            cells += [f"{runs[0]['point_mass_bound_kph']:.1f}"] + [_lane(v) for v in runs]
+        print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
+
+
+def driver_rows() -> None:
+    from fullcar.control import PreviewDriver
+    from fullcar.control import SpeedControl
+    from fullcar.procedures.iso3888 import APPROACH
+
+    def macadam(preview, lag=0.0):
+        def make(path, part):
+            return PreviewDriver(path=path, preview=preview, points=10, lag=lag,
+                                 max_swa_rate_deg_s=1000.0, speed=SpeedControl(
+                                     release_station=APPROACH if part == 2 else None))
+        return make
+
+    drivers = [("corridor (default: MacAdam 0.2 s on the planned path)", "corridor"),
+               ("MacAdam 0.15 s, planned path", macadam(0.15)),
+               ("MacAdam 0.3 s, planned path", macadam(0.3)),
+               ("MacAdam 0.2 s + 0.05 s lag, planned path", macadam(0.2, 0.05)),
+               ("centreline (0.2: MacAdam 0.6 s on the centre line)", "centreline")]
+    print("| driver | sedan -2 passive | sedan -2 ESC | sedan -1 passive | sedan -1 ESC |")
+    print("|---|---|---|---|---|")
+    car = fullcar.vehicle("sedan")
+    for label, drv in drivers:
+        cells = [_lane(iso3888(car, part=part, control=c, driver=drv))
+                 for part in (2, 1) for c in (None, "esc")]
+        print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
+
+
 if __name__ == "__main__":
-    what = sys.argv[1:] or ["fmvss126", "iso"]
+    what = sys.argv[1:] or ["fmvss126", "iso", "lanes", "drivers"]
     if "fmvss126" in what:
         fmvss_rows()
     if "iso" in what:
         iso_rows()
+    if "lanes" in what:
+        lane_rows()
+    if "drivers" in what:
+        driver_rows()

@@ -3,11 +3,14 @@ ISO 3888-2 obstacle avoidance with a driver in the loop
 =======================================================
 
 The ISO 3888-2 double lane change on the ``sedan`` preset with the production ESC: a MacAdam
-preview driver (0.6 s) follows the course centre line, holds the speed to the entry and coasts
-through; a run passes when no corner of the body's plan view crosses a gated section's lines
-and no validity event stops it. The procedure searches the highest entry speed passed; the
-figure shows the lanes, the highest pass and the lowest failure above it. The speed belongs to
-the car and the driver together (docs/procedures.md).
+preview driver (0.2 s, a steering robot's limits) follows a path planned for the car's body
+through the corridor, holds the speed to the entry and coasts through; a run passes when no
+corner of the body's plan view crosses a gated section's lines, no validity event stops it,
+it does not spin and it reaches the end at speed. The procedure searches the highest entry
+speed passed and gives it as a fraction of a point-mass bound (sqrt(mu g R) on the path of
+largest least radius); the figure shows the lanes, the planned path, the highest pass and the
+lowest failure above it with its reason. The speed belongs to the car and the driver together
+(docs/procedures.md).
 """
 
 import os
@@ -15,11 +18,13 @@ import os
 import matplotlib.pyplot as plt
 
 import fullcar
+from fullcar.procedures import course
 from fullcar.procedures import iso3888
 
 QUICK = os.environ.get("FULLCAR_QUICK") == "1"  # the test suite's short version
 
 car = fullcar.vehicle("sedan")
+iso3888_course = course(2, car.width)
 speeds = (50.0, 70.0) if QUICK else (20.0, 130.0)
 v = iso3888(car, part=2, control="esc", speeds_kph=speeds, resolution_kph=5.0 if QUICK else 0.5)
 
@@ -32,12 +37,15 @@ fig, ax = plt.subplots(figsize=(10, 3.6))
 for lane in v["lanes"]:
     for y in (lane["y_right_m"], lane["y_left_m"]):
         ax.plot([lane["x0_m"], lane["x1_m"]], [y, y], "k-", lw=2)
+path, _ = iso3888_course.planned_path(car)
+ax.plot(path.x - v["approach_m"], path.y, color="0.6", lw=1, label="planned path")
 for speed, style in ((best, "g-"), (fails[0] if fails else None, "r--")):
     if speed is None:
         continue
     res = runs[round(speed, 3)].result
     x0 = v["approach_m"]
-    verdict = "pass" if runs[round(speed, 3)].row["pass"] else "fail"
+    row = runs[round(speed, 3)].row
+    verdict = "pass" if row["pass"] else f"fail: {row['reason'].replace('_', ' ')}"
     ax.plot(res["x"] - x0, res["y"], style, label=f"{speed:.1f} km/h ({verdict})")
 ax.set_xlim(-5, v["lanes"][-1]["x1_m"] + 5)
 ax.set_xlabel("x from the course entry (m)")
@@ -45,5 +53,5 @@ ax.set_ylabel("y (m)")
 ax.set_title(f"ISO 3888-2, sedan with the production ESC: highest pass {best_text}")
 ax.legend()
 fig.tight_layout()
-print(f"highest entry speed passed: {best_text} over {len(v['runs'])} runs")
+print(f"highest entry speed passed: {best_text} over {len(v['runs'])} runs; {v.headline}")
 plt.show()

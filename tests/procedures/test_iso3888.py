@@ -16,6 +16,8 @@ from fullcar.procedures import course
 from fullcar.procedures import iso3888
 from fullcar.procedures import iso4138
 from fullcar.procedures.iso3888 import APPROACH
+from fullcar.procedures.iso3888 import REASONS
+from fullcar.procedures.iso3888 import failure_reasons
 
 
 def test_courses_follow_the_standard_tables():
@@ -113,6 +115,75 @@ def test_iso3888_from_the_command_line(tmp_path):
     assert v["procedure"] == "iso3888-2" and "lanes" in v
     assert (out / "iso3888_course.png").is_file() and (out / "index.html").is_file()
     assert main(["test", "iso3888-1", "--speed-kph", "80", "--out", str(tmp_path / "x")]) == 2
+
+
+class _Run(_Track):
+    """A synthetic run with speeds and events (what :func:`failure_reasons` reads)."""
+
+    def __init__(self, x, y, yaw, u, v, events=()):
+        super().__init__(x, y, yaw)
+        self._s.update(u=u, v=v)
+        self.events = list(events)
+
+
+def test_each_failure_reason_is_found_on_a_run_made_to_fail_that_way():
+    """Runs built to fail one way each (a clean run along the planned path, body along it, to
+    the end, then the same run changed): each gives its reason, with its details, in the
+    reasons' order; a clean run gives none."""
+    car = fullcar.vehicle("neutral")
+    crs = course(2, car.width)
+    plan = crs.planned_path(car)[1]  # inside the lines with the body along it
+    x = plan.x + APPROACH
+    y0 = plan.y
+    yaw0 = np.arctan(np.gradient(plan.y, plan.x))
+    zero = np.zeros(x.size)
+    u = np.full(x.size, 15.0)
+
+    def why(**kw):
+        args = dict(x=x, y=y0, yaw=yaw0, u=u, v=zero) | kw
+        events = args.pop("events", ())
+        r = _Run(**args, events=events)
+        return [w["reason"] for w in failure_reasons(r, crs.strikes(r, car), crs)], r
+
+    assert why()[0] == []
+    reasons, r = why(y=y0 + 0.4)
+    assert reasons == ["cone_strike"]
+    first = failure_reasons(r, crs.strikes(r, car), crs)[0]
+    assert first["strike"]["section"] == "1" and "section 1" in first["why"]
+    assert why(events=["rollover at 1.20 s (|roll| > 45 deg)"])[0] == ["event"]
+    course_x = x - APPROACH
+    slide = np.where((course_x > 20) & (course_x < 30), 15.0 * math.tan(math.radians(30)), 0.0)
+    assert why(v=slide)[0] == ["spin"]
+    short = x < APPROACH + 40.0
+    assert why(x=x[short], y=y0[short], yaw=yaw0[short], u=u[short], v=zero[short])[0] == [
+        "not_at_end"]
+    slow = np.where(course_x > 30.0, 6.0, 15.0)  # 6 < 50 % of the entry speed (15 m/s)
+    assert why(u=slow)[0] == ["speed_below_minimum"]
+    assert why(y=y0 + 0.4, events=["x"], v=slide)[0] == ["event", "spin", "cone_strike"]
+    assert set(REASONS) == {"event", "spin", "cone_strike", "not_at_end", "speed_below_minimum"}
+
+
+def test_every_run_has_a_pass_flag_and_a_failed_one_its_reason():
+    """In a verdict every run says pass or fail and why, the failed ones with a reason of
+    REASONS (the strikes of the search's fast runs in section 3 or 5 with the default driver);
+    the verdict gives the point-mass bound and the fraction of it passed; the centre-line
+    driver is there by name, and an unknown name is refused."""
+    car = fullcar.vehicle("neutral")
+    v = iso3888(car, part=2, resolution_kph=2.0)
+    assert v["point_mass_bound_kph"] > v["highest_speed_kph"] > 0
+    assert v["fraction_of_bound"] == pytest.approx(v["highest_speed_kph"]
+                                                   / v["point_mass_bound_kph"])
+    assert "sqrt(mu g R)" in v["choices"]["bound"]
+    for r in v["runs"]:
+        assert isinstance(r["pass"], bool)
+        assert (r["reason"] is None) == r["pass"]
+        assert r["pass"] or (r["reason"] in REASONS and r["why"])
+    assert any(r["reason"] == "cone_strike" for r in v["runs"])
+    old = iso3888(car, part=2, resolution_kph=5.0, driver="centreline",
+                  speeds_kph=(40.0, 70.0))
+    assert "preview 0.6 s" in old["choices"]["driver"]
+    with pytest.raises(InputError, match="unknown driver 'robot'; valid: corridor, centreline"):
+        iso3888(car, part=2, driver="robot")
 
 
 @pytest.mark.parametrize("preset", ["neutral", "understeer", "oversteer"])

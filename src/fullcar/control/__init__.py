@@ -10,6 +10,7 @@ parameters), ``protocol`` (users' own controllers in the loop).
 
 from .amc import AMC
 from .amc import AMCWeights
+from .amc import DeterministicPreview
 from .amc_constrained import RIDE_WEIGHTS
 from .amc_constrained import ConstrainedAMC
 from .amc_limits import Actuator
@@ -27,8 +28,8 @@ from .resolve import CONTROLLERS
 from .resolve import resolve_control
 
 __all__ = ["AMC", "CONTROLLERS", "ESC", "RIDE_WEIGHTS", "WRITABLE", "AMCWeights", "Actuator",
-           "CompiledController", "ConstrainedAMC", "Controller", "ESCGains", "Path",
-           "PointFollower", "PreviewDriver", "SpeedControl", "deterministic_preview",
-           "resolve_control"]
+           "CompiledController", "ConstrainedAMC", "Controller", "DeterministicPreview",
+           "ESCGains", "Path", "PointFollower", "PreviewDriver", "SpeedControl",
+           "deterministic_preview", "resolve_control"]
 
 

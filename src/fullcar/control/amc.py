@@ -22,6 +22,7 @@ from ..layouts.plant import STATE_7V
 from ..layouts.signals import INDEX as SIGNAL_INDEX
 from ..models.vertical7 import linear_matrices
 from .amc_design import AMCWeights
+from .amc_design import DeterministicPreview
 from .amc_design import cost_matrices
 from .amc_design import discretize
 from .amc_design import uncontrollable_directions
@@ -50,6 +51,8 @@ default); all bounded by mu g (docs/amc.md)."""
 maneuver, iterated), the current rate of change extrapolated, or the current value held."""
 
 
+_EXACT_PREVIEW = DeterministicPreview()
+"""The default deterministic preview: one pass after a preliminary one at the run's sample."""
 _DESIGNS: dict = {}
 """Designs by (vehicle, weights, discretization, preview time, dt): all inputs are frozen, so a
 design is computed once per process (oldest dropped beyond ``_DESIGN_CACHE_SIZE``)."""
@@ -64,7 +67,9 @@ class AMC(BuiltinController):
     ----------
     vehicle : Vehicle
     weights : AMCWeights or dict of its fields, optional
-    preview : "deterministic" | "rate" | "hold"
+    preview : "deterministic" | "rate" | "hold" | DeterministicPreview
+        Preview information (:data:`PREVIEW_MODES`); a :class:`DeterministicPreview` sets the
+        deterministic preview's passes (iterations, tolerance, the preliminary pass's sample).
     preview_time : float
         Preview window, s (0.3 s as the thesis); 0 means no preview.
     attitude_limits_deg : (float, float)
@@ -72,11 +77,6 @@ class AMC(BuiltinController):
     max_force : float, optional
         Actuator force limit per corner, N (default: the vehicle's ``max_active_force``).
     discretization : "euler" | "zoh"
-    iterations : int
-        Deterministic preview: passes of the maneuver after the preliminary one (>= 1). The
-        default 1 previews the disturbances of one preliminary pass (AMC with held preview);
-        more passes iterate towards a self-consistent preview, which converges for the AMC alone
-        but not reliably with the ESC in the loop (docs/amc.md).
     moment_filter_hz : float
         Cut-off of the first-order low-pass on the measured disturbance moments (the moment
         estimate fed to eq. 80 and to the preview), Hz; the deterministic preview table is
@@ -86,17 +86,13 @@ class AMC(BuiltinController):
     attitude_rate_deg_s : float
         Largest rate of the desired attitude of eq. (80), deg/s; 0 (default) leaves it unshaped
         (the measured effect of shaping is in docs/amc.md).
-    tolerance : float
-        Deterministic preview: stop iterating when the RMS change of the previewed disturbance
-        moments between passes is below this fraction of their peak (passes are under-relaxed
-        by 1/2).
     """
 
-    def __init__(self, vehicle, *, weights=None, preview: str = "deterministic",
+    def __init__(self, vehicle, *, weights=None, preview="deterministic",
                  preview_time: float = 0.3, attitude_limits_deg=(20.0, 10.0),
                  max_force: float | None = None, discretization: str = "euler",
-                 iterations: int = 1, tolerance: float = 0.02, moment_filter_hz: float = 2.0,
-                 moment_estimate: str = "checked", attitude_rate_deg_s: float = 0.0):
+                 moment_filter_hz: float = 2.0, moment_estimate: str = "checked",
+                 attitude_rate_deg_s: float = 0.0):
         if isinstance(weights, dict):
             unknown = set(weights) - {f.name for f in dataclasses.fields(AMCWeights)}
             if unknown:
@@ -104,6 +100,9 @@ class AMC(BuiltinController):
                                  f"{', '.join(f.name for f in dataclasses.fields(AMCWeights))}")
             weights = AMCWeights(**weights)
         self.weights = weights or AMCWeights()
+        self.preview_settings = _EXACT_PREVIEW
+        if isinstance(preview, DeterministicPreview):
+            self.preview_settings, preview = preview, "deterministic"
         if preview not in PREVIEW_MODES:
             raise InputError(f"unknown preview '{preview}'; valid: {', '.join(PREVIEW_MODES)}")
         try:
@@ -128,14 +127,10 @@ class AMC(BuiltinController):
         fmax = vehicle.max_active_force if max_force is None else max_force
         if not (math.isfinite(fmax) and fmax > 0):
             raise InputError(f"AMC: max_force = {fmax!r} N is out of range; allowed (0, inf)")
-        if not (isinstance(iterations, int) and iterations >= 1):
-            raise InputError(f"AMC: iterations = {iterations!r} must be an integer >= 1")
         if not (math.isfinite(moment_filter_hz) and moment_filter_hz > 0):
             raise InputError(f"AMC: moment_filter_hz = {moment_filter_hz!r} is out of range; "
                              "allowed (0, inf) Hz")
         self.moment_filter_hz = float(moment_filter_hz)
-        if not (0 < tolerance < 1):
-            raise InputError(f"AMC: tolerance = {tolerance!r} is out of range; allowed (0, 1)")
         self.vehicle = vehicle
         self.preview = preview
         self.preview_time = float(preview_time)
@@ -143,8 +138,6 @@ class AMC(BuiltinController):
         self.pitch_limit = math.radians(pitch_limit_deg)
         self.max_force = float(fmax)
         self.discretization = discretization
-        self.iterations = iterations
-        self.tolerance = tolerance
         discretize(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), 1.0, discretization)
         ev = _R_EIGENVALUES.get((vehicle, self.weights))
         if ev is None:
@@ -396,8 +389,13 @@ class AMC(BuiltinController):
         """The configuration in words (for reports)."""
         shape = (f"attitude rate <= {math.degrees(self.attitude_rate):g} deg/s"
                  if self.attitude_rate > 0 else "attitude unshaped")
-        return (f"amc ({self.preview} preview {self.preview_time:g} s; {self.moment_estimate} "
-                f"moment estimate; {shape})")
+        ps = self.preview_settings
+        prelim = (f"{ps.preliminary_sample_s * 1e3:g} ms" if ps.preliminary_sample_s
+                  else "the run's sample")
+        passes = ("" if self.preview != "deterministic" or ps == _EXACT_PREVIEW else
+                  f", {ps.iterations} pass(es) after a preliminary one at {prelim}")
+        return (f"amc ({self.preview} preview {self.preview_time:g} s{passes}; "
+                f"{self.moment_estimate} moment estimate; {shape})")
 
     def filter_alpha(self, dt: float) -> float:
         """Discrete first-order low-pass factor dt / (tau + dt), tau = 1 / (2 pi f_c)."""

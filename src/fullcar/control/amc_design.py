@@ -1,6 +1,7 @@
-"""The AMC's design model: the weights of the performance index (eq. 72), the cost matrices of
-Appendix C, the discretisation (eq. 69) and the uncontrollable directions of the linear 7-DOF
-vertical model (derivation in docs/amc.md)."""
+"""The AMC's design model: the weights of the performance index (eq. 72), the settings of the
+deterministic preview (section 3.2.2), the cost matrices of Appendix C, the discretisation (eq.
+69) and the uncontrollable directions of the linear 7-DOF vertical model (derivation in
+docs/amc.md)."""
 
 from __future__ import annotations
 
@@ -43,6 +44,44 @@ class AMCWeights:
         return np.array([self.heave_acc, self.pitch_acc, self.roll_acc]
                         + [self.susp_travel] * 4 + [self.pitch_track, self.roll_track]
                         + [self.tire_defl] * 4 + [self.force] * 4)
+
+
+@dataclass(frozen=True, kw_only=True)
+class DeterministicPreview:
+    """How the AMC's deterministic preview (section 3.2.2) makes its disturbance tables: a
+    preliminary pass of the maneuver (the AMC holding its preview), then ``iterations`` passes,
+    each previewing the moments of the pass before (docs/amc.md, "Deterministic preview").
+    ``AMC(vehicle, preview="deterministic")`` is ``DeterministicPreview()``."""
+
+    iterations: int = param(1, unit="-", lo=1, hi=50,
+                            doc="passes after the preliminary one, an integer; more than 1 "
+                                "iterates towards a self-consistent preview (under-relaxed by 1/2)")
+    tolerance: float = param(0.02, unit="-", lo=0, hi=1, lo_open=True, hi_open=True,
+                             doc="stop iterating when the RMS change of the previewed moments "
+                                 "between passes is below this fraction of their peak")
+    preliminary_sample_s: float = param(
+        0.0, unit="s", lo=0, hi=0.05,
+        doc="sample period of the preliminary pass (plant step and every controller), a whole "
+            "multiple of the run's; 0: the run's own. 0.02 makes the preview cost about 1.3 "
+            "one-pass runs instead of 2, at the accuracy measured in docs/performance.md")
+
+    def __post_init__(self) -> None:
+        validate_dataclass(self, "DeterministicPreview")
+        if self.iterations != int(self.iterations):
+            raise InputError(f"DeterministicPreview: iterations = {self.iterations!r} must be an "
+                             "integer in [1, 50]")
+        object.__setattr__(self, "iterations", int(self.iterations))
+
+    def preliminary_steps(self, dt: float) -> int:
+        """Run samples (of ``dt`` s) per preliminary-pass sample: 1 for the run's own sample."""
+        if self.preliminary_sample_s == 0:
+            return 1
+        k = round(self.preliminary_sample_s / dt)
+        if k < 1 or abs(k * dt - self.preliminary_sample_s) > 1e-9 * max(dt, 1e-3):
+            raise InputError(f"DeterministicPreview: preliminary_sample_s = "
+                             f"{self.preliminary_sample_s:g} s must be a whole multiple of the "
+                             f"run's dt = {dt:g} s (or 0)")
+        return int(k)
 
 
 def cost_matrices(A, B, D, rho):

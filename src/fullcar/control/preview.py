@@ -17,7 +17,7 @@ from .amc import desired_attitude
 _MOMENTS = slice(Z_MX, Z_MY + 1)
 
 
-def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec) -> int:
+def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec, first=None) -> int:
     """Iterate the deterministic preview of every run that has one (``amcs[b]`` its AMC or None).
 
     The first pass (already simulated: its signals in ``out`` (nb, nrec, N_SIG), logged every
@@ -28,7 +28,9 @@ def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec) ->
     previewed moments change by less than ``tolerance`` x their peak. ``road`` (n, 4): road
     velocities at the samples, m/s. Each run iterates on its own, so a batch gives the same result
     as single runs; the tables of all pending runs of one AMC come from one compiled call.
-    Returns the largest pass count (0 when no run previews deterministically)."""
+    ``first`` = (signals, valid samples, samples per logged row) of a preliminary pass simulated
+    apart (at a coarser sample) instead of the one in ``out``. Returns the largest pass count
+    (0 when no run previews deterministically)."""
     if not any(a is not None and a.preview == "deterministic" for a in amcs):
         return 0
     amc0 = next(a for a in amcs if a is not None)
@@ -37,14 +39,15 @@ def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec) ->
     done = [a is None for a in amcs]
     passes = np.ones(nb, dtype=int)
     current: list = [None] * nb  # the table each run was last simulated with
-    for _ in range(amc0.iterations):
+    for _ in range(amc0.preview_settings.iterations):
         new: list = [None] * nb
         groups: dict = {}
         for b in range(nb):
             if not done[b]:
                 groups.setdefault(id(amcs[b]), (amcs[b], []))[1].append(b)
         for amc_g, idx in groups.values():
-            Z = amc_g.preview_tables(out, n_valid, idx, dt=dt, dec=dec, road_velocity=road)
+            src, nv, d = (out, n_valid, dec) if first is None else first
+            Z = amc_g.preview_tables(src, nv, idx, dt=dt, dec=d, road_velocity=road)
             for q, b in enumerate(idx):
                 new[b] = Z[q]
         for b in range(nb):
@@ -62,7 +65,7 @@ def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec) ->
                     a.vehicle, mixed[:, Z_MX], mixed[:, Z_MY], math.degrees(a.roll_limit),
                     math.degrees(a.pitch_limit))
                 t_new = mixed
-                if change < amc0.tolerance:
+                if change < amc0.preview_settings.tolerance:
                     done[b] = True
                     continue
             prev_tables[b] = t_new
@@ -71,4 +74,5 @@ def deterministic_preview(amcs, run, rebuild, out, n_valid, *, road, dt, dec) ->
         if all(done) or all(c is None for c in current):
             break
         run(rebuild(current))
+        first = None
     return int(passes.max())

@@ -104,7 +104,6 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
                 ff[b] = f
     heads, tails, passes = [], [], []
     code = CTRL_NONE
-    names: list[str] = []
     memo: dict = {}  # what a controller packs alike for many runs (PackContext.once)
     for b, v in enumerate(vehicles):
         ctrls = by_vehicle[id(v)]
@@ -116,11 +115,11 @@ def resolve_control(control, vehicles, *, model: str, dt: float, maneuver=None, 
         code = CTRL_NONE
         for c in ctrls:
             code |= c.kernel
-        names = [c.describe() if hasattr(c, "describe") else c.name for c in ctrls]
         heads.append(np.concatenate([packed.get("esc", np.zeros(N_CE)),
                                      packed.get("amc", np.zeros(0))]))
         tails.append(packed.get("driver"))
         passes.append(next((c for c in ctrls if c.multipass), None))
+    names = [c.describe() if hasattr(c, "describe") else c.name for c in ctrls]
     n = max(r.size for r in heads)
     rows = heads
     if any(t is not None for t in tails):

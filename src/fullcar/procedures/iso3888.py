@@ -1,7 +1,8 @@
 """ISO 3888-1 double lane change and ISO 3888-2 obstacle avoidance with a driver in the loop
-(docs/procedures.md): the courses from the vehicle's width,
-the corridor check on the body's corner points with cone strikes as events, and the highest
-entry speed passed, found by k-section in parallel batches.
+(docs/procedures.md): the courses from the vehicle's width, the driver on a path planned for
+the body through the corridor (:mod:`.corridor`), the corridor check on the body's corner
+points with cone strikes, the reason of every failed run, the highest entry speed passed
+(found by k-section in parallel batches) and the point-mass bound beside it.
 
 Course coordinates: x along the course from the entry of section 1, y to the left, the
 reference (entry) lane centred on y = 0, the lane change to the left. In the simulation the
@@ -10,6 +11,7 @@ course is moved ``APPROACH`` m ahead of the car's start.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -27,11 +29,31 @@ from ..sim.runner import simulate
 from .common import DT
 from .common import RunRecord
 from .common import Verdict
+from .corridor import Corridor
+from .corridor import PlannedPath
+from .corridor import plan_path
+from .corridor import point_mass_bound
 
 APPROACH = 30.0
 """m of straight path before the entry of section 1 (the car starts there at the test speed)."""
 RUN_OUT = 30.0
 """m driven after the last section."""
+DRIVER_MARGIN = 0.05
+"""m the planned path keeps every body corner inside the lines (the driver's tracking)."""
+CURVATURE_RATE = 0.003
+"""1/m per m: the planned path's largest change of curvature (widened by 1.5 until a path
+exists for the body)."""
+SIDESLIP_ARMS = (1.0, 1.0 / 3.0)
+"""The body's heading on the planned path may lag the path's by up to the first times lr kappa
+(lr the c.g.-to-rear-axle distance: the kinematic sideslip of a slow car) and lead it by up to
+the second times lr kappa (a car at high lateral acceleration)."""
+MIN_SPEED_FRACTION = 0.5
+"""The run fails when its speed falls below this fraction of its entry speed before the course
+end (a car braked to a crawl, by its ESC or a spin, has not avoided the obstacle at speed)."""
+SPIN_DEG = 20.0
+"""deg of sideslip at the reference point within the course: the run is a spin."""
+REASONS = ("event", "spin", "cone_strike", "not_at_end", "speed_below_minimum")
+"""Why a run failed, in the order they are reported (every one that holds is listed)."""
 OFFSET_DEFINITIONS = ("same-side", "near-line")
 """ISO 3888-1's 3.5 m lane offset: between the same-side (right) cone lines of sections 1 and 3
 (the usual reading of the standard's Fig. 1, a centre shift of 3.5 + (w3 - w1) / 2), or from
@@ -78,6 +100,24 @@ class Course:
                 math.pi * f)), y)
         return Path(x + approach, y, name=self.name)
 
+    def corridor(self) -> Corridor:
+        """The gated sections as a :class:`.corridor.Corridor` (course coordinates)."""
+        return Corridor.of_sections(self.sections)
+
+    def planned_path(self, car: Vehicle) -> tuple[Path, PlannedPath]:
+        """The driver's path for ``car`` (simulation coordinates) and the plan it comes from:
+        least peak curvature with every body corner :data:`DRIVER_MARGIN` inside the lines,
+        for a body heading within the :data:`SIDESLIP_ARMS` envelope, the curvature changing by
+        at most :data:`CURVATURE_RATE` (x 1.5 until feasible; :func:`.corridor.plan_path`).
+        Planned once per course and body in a process."""
+        p = _planned(self, _corners(car), tuple(a * car.cg_to_rear_axle for a in SIDESLIP_ARMS))
+        return Path(p.x + APPROACH, p.y, name=f"{self.name}, planned"), p
+
+    def bound(self, car: Vehicle):
+        """The point-mass bound (:func:`.corridor.point_mass_bound`) for ``car``'s body and
+        friction coefficient (once per course, body and friction in a process)."""
+        return _bound(self, _corners(car), car.friction, car.gravity)
+
     def strikes(self, result, car: Vehicle, *, approach: float = APPROACH) -> list[dict]:
         """Cone strikes of a run: for each body corner (:attr:`Vehicle.body_corners`, roll and
         pitch neglected) and gated section, every interval of samples where the corner is in
@@ -107,6 +147,30 @@ class Course:
                                     "x_m": float(px[a]), "y_m": float(py[a]),
                                     "depth_m": float(over[a:b].max())})
         return sorted(out, key=lambda e: e["time_s"])
+
+
+def _corners(car: Vehicle) -> tuple:
+    return tuple((float(bx), float(by)) for bx, by in car.body_corners)
+
+
+@functools.lru_cache(maxsize=32)
+def _planned(crs: Course, corners: tuple, arms: tuple) -> PlannedPath:
+    rate = CURVATURE_RATE
+    while True:
+        try:
+            return plan_path(crs.corridor(), corners, x_start=-APPROACH,
+                             x_end=crs.length + RUN_OUT, margin=DRIVER_MARGIN,
+                             curvature_rate=rate, sideslip_arms=arms)
+        except InputError:
+            rate *= 1.5
+            if rate > 1.0:
+                raise
+
+
+@functools.lru_cache(maxsize=32)
+def _bound(crs: Course, corners: tuple, mu: float, gravity: float):
+    return point_mass_bound(crs.corridor(), corners, mu=mu, gravity=gravity,
+                            x_start=-APPROACH, x_end=crs.length + RUN_OUT)
 
 
 def course(part: int, width: float, *, offset: float = 3.5,
@@ -144,19 +208,84 @@ def course(part: int, width: float, *, offset: float = 3.5,
     return Course(name, width, secs, defn)
 
 
-def default_driver(path: Path, part: int) -> PreviewDriver:
-    """The procedure's driver: MacAdam optimal preview (0.6 s, 10 points, no lag: a steering
-    robot); the speed held at the start's, released at the entry of section 1 for part 2
-    (coasting), held throughout for part 1. The result depends on the driver as much as on the
-    car (docs/procedures.md has the sensitivity)."""
+def corridor_driver(path: Path, part: int) -> PreviewDriver:
+    """The procedure's driver (``driver="corridor"``) on the planned path
+    (:meth:`Course.planned_path`): MacAdam optimal preview over 0.2 s (10 points, no lag) within
+    a steering robot's limits (720 deg, 1,000 deg/s at the steering wheel); the speed held at
+    the start's, released at the entry of section 1 for part 2 (coasting), held throughout for
+    part 1."""
+    release = APPROACH if part == 2 else None
+    return PreviewDriver(path=path, preview=0.2, points=10, lag=0.0, max_swa_deg=720.0,
+                         max_swa_rate_deg_s=1000.0,
+                         speed=SpeedControl(release_station=release))
+
+
+def centreline_driver(path: Path, part: int) -> PreviewDriver:
+    """The earlier driver (``driver="centreline"``, fullcar 0.2): MacAdam optimal preview over
+    0.6 s on the course's centre line (:meth:`Course.path`), no steering limits beyond the
+    defaults; it cuts the corners (docs/procedures.md)."""
     release = APPROACH if part == 2 else None
     return PreviewDriver(path=path, preview=0.6, points=10, lag=0.0,
                          speed=SpeedControl(release_station=release))
 
 
-def _runs(car, crs, part, speeds_kph, control, tire, driver):
-    path = crs.path()
-    drv = driver(path, part) if callable(driver) else driver
+DRIVERS = {"corridor": corridor_driver, "centreline": centreline_driver}
+"""The procedure's drivers by name."""
+
+
+def _driver(driver, crs: Course, car: Vehicle, part: int):
+    """The driver object for ``driver`` (a name of :data:`DRIVERS`, a driver object, or a
+    function (planned path, part) -> driver)."""
+    if isinstance(driver, str):
+        if driver not in DRIVERS:
+            raise InputError(f"iso3888: unknown driver {driver!r}; valid: {', '.join(DRIVERS)}")
+        path = crs.path() if driver == "centreline" else crs.planned_path(car)[0]
+        return DRIVERS[driver](path, part)
+    return driver(crs.planned_path(car)[0], part) if callable(driver) else driver
+
+
+def failure_reasons(result, strikes: list[dict], crs: Course, *,
+                    approach: float = APPROACH) -> list[dict]:
+    """Why a run failed (empty: it passed), in :data:`REASONS` order: a validity event (the
+    first), a spin (sideslip beyond :data:`SPIN_DEG` within the course), a cone strike (the
+    first: section, corner, side, where), the car not reaching the course's end, the speed
+    below :data:`MIN_SPEED_FRACTION` of the entry speed before the end. Each is {"reason",
+    "why" (a sentence), details}."""
+    xc = result["x"] - approach
+    inside = (xc >= 0.0) & (xc <= crs.length)
+    out = []
+    for e in getattr(result, "events", []):
+        out.append({"reason": "event", "why": f"stopped by a validity event: {e}",
+                    "event": str(e)})
+        break
+    beta = np.degrees(np.abs(np.arctan2(result["v"], np.maximum(np.abs(result["u"]), 0.1))))
+    if inside.any() and beta[inside].max() > SPIN_DEG:
+        b = float(beta[inside].max())
+        out.append({"reason": "spin", "why": f"spun: sideslip {b:.0f} deg (> {SPIN_DEG:g})",
+                    "max_sideslip_deg": b})
+    if strikes:
+        h = strikes[0]
+        out.append({"reason": "cone_strike", "why": (
+            f"cone strike: {h['corner'].replace('_', '-')} corner, section {h['section']}, "
+            f"{h['side']} line at x = {h['x_m']:.1f} m, {h['depth_m']:.2f} m deep"),
+            "strike": h})
+    reached = float(xc.max())
+    if reached < crs.length:
+        out.append({"reason": "not_at_end", "why": f"did not reach the course end (stopped "
+                    f"at x = {reached:.1f} m of {crs.length:g} m)", "x_reached_m": reached})
+    before = inside
+    if before.any():
+        u_entry = float(result["u"][int(np.argmax(before))]) * 3.6
+        u_min = float(result["u"][before].min()) * 3.6
+        if u_min < MIN_SPEED_FRACTION * u_entry:
+            out.append({"reason": "speed_below_minimum", "why": (
+                f"speed fell to {u_min:.1f} km/h before the course end, below "
+                f"{MIN_SPEED_FRACTION:.0%} of the entry speed {u_entry:.1f} km/h"),
+                "min_speed_kph": u_min})
+    return out
+
+
+def _runs(car, crs, speeds_kph, control, tire, drv):
     ctrl = [drv] + ([] if control in (None, "none") else
                     (list(control) if isinstance(control, (list, tuple)) else [control]))
     duration = (APPROACH + crs.length + RUN_OUT) / (min(speeds_kph) / 3.6)
@@ -167,34 +296,38 @@ def _runs(car, crs, part, speeds_kph, control, tire, driver):
     for v, r in zip(speeds_kph, res, strict=True):
         strikes = crs.strikes(r, car)
         entry = int(np.searchsorted(r["x"], APPROACH))
-        done = r["x"][-1] >= APPROACH + crs.length
-        rows.append({"speed_kph": float(v), "pass": bool(not strikes and not r.events and done),
+        why = failure_reasons(r, strikes, crs)
+        rows.append({"speed_kph": float(v), "pass": not why,
+                     "reason": why[0]["reason"] if why else None,
+                     "why": "; ".join(w["why"] for w in why) if why else "passed",
+                     "reasons": why,
                      "entry_speed_kph": float(r["u"][min(entry, r.time.size - 1)] * 3.6),
                      "cone_strikes": strikes, "events": [str(e) for e in r.events],
                      "max_abs_ay_mps2": float(np.abs(r["ay"]).max()),
                      "max_abs_swa_deg": float(np.degrees(np.abs(r["steer"]).max())
                                               * car.steering_ratio)})
-    return rows, res, drv
+    return rows, res
 
 
 def highest_speed(car: Vehicle, part: int, *, control=None, tire: str = "combined",
-                  speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver=default_driver,
+                  speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver="corridor",
                   course_kw=None):
-    """The highest entry speed (km/h) passed without a cone strike or an event: a grid of 10
-    km/h steps over ``speeds_kph`` run as one batch, then k-section (8 speeds per batch) between
-    the last pass below the first failure and that failure, to ``resolution_kph``. Returns
-    (speed or None when the lowest speed fails, every row, the course, the runs)."""
+    """The highest entry speed (km/h) passed (no :func:`failure_reasons`): a grid of 10 km/h
+    steps over ``speeds_kph`` run as one batch, then k-section (8 speeds per batch) between the
+    last pass below the first failure and that failure, to ``resolution_kph``. Returns (speed
+    or None when the lowest speed fails, every row, the course, the runs, the driver)."""
     lo, hi = (Bound(10, 250, "km/h").check(f"speeds_kph[{i}]", v, "iso3888")
               for i, v in enumerate(speeds_kph))
     if not lo < hi:
         raise InputError(f"iso3888: speeds_kph = {speeds_kph!r} must be increasing")
     resolution_kph = Bound(0.01, 10, "km/h").check("resolution_kph", resolution_kph, "iso3888")
     crs = course(part, car.width, **(course_kw or {}))
+    drv = _driver(driver, crs, car, part)
     grid = list(np.arange(lo, hi + 1e-9, 10.0))
     rows, runs = [], []
     step = 10.0
     while True:
-        new, res, drv = _runs(car, crs, part, grid, control, tire, driver)
+        new, res = _runs(car, crs, grid, control, tire, drv)
         rows += new
         runs += list(zip(grid, res, strict=True))
         by = sorted(rows, key=lambda r: r["speed_kph"])
@@ -213,11 +346,13 @@ def highest_speed(car: Vehicle, part: int, *, control=None, tire: str = "combine
 
 
 def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined",
-            speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver=default_driver,
+            speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver="corridor",
             offset_definition: str = "same-side") -> Verdict:
     """ISO 3888-``part`` on ``car`` with ``control``: the highest entry speed passed (the
-    standard's result) and every run with its cone strikes. ``pass`` is True when some speed
-    in the range passed. ``driver``: a driver object, or a function (path, part) -> driver."""
+    standard's result), the point-mass bound beside it (:meth:`Course.bound`) and every run
+    with its pass flag, the reason it failed and its cone strikes. ``pass`` is True when some
+    speed in the range passed. ``driver``: a name of :data:`DRIVERS` ("corridor", the default,
+    or "centreline"), a driver object, or a function (planned path, part) -> driver."""
     if not isinstance(car, Vehicle):
         raise InputError(f"iso3888(): car must be a fullcar Vehicle, got {type(car).__name__}")
     kw = {"offset_definition": offset_definition} if part == 1 else {}
@@ -236,11 +371,14 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
                                  np.degrees(r["steer"]) * car.steering_ratio, row))
     lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
               "y_left_m": s.y_left} for s in crs.sections]
+    bound = crs.bound(car)
     data = {"procedure": f"iso3888-{part}", "pass": best is not None,
-            "highest_speed_kph": best, "course": crs.name, "lanes": lanes,
-            "approach_m": APPROACH,
-            "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "events",
-                                        "max_abs_ay_mps2", "max_abs_swa_deg")}
+            "highest_speed_kph": best, "point_mass_bound_kph": bound.speed_kph,
+            "fraction_of_bound": None if best is None else best / bound.speed_kph,
+            "course": crs.name, "lanes": lanes, "approach_m": APPROACH,
+            "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "reason",
+                                        "why", "events", "max_abs_ay_mps2",
+                                        "max_abs_swa_deg")}
                      | {"cone_strikes": len(x["cone_strikes"]),
                         "first_strike": x["cone_strikes"][0] if x["cone_strikes"] else None}
                      for x in rows],
@@ -255,7 +393,17 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
                         "search": f"10 km/h grid over {speeds_kph}, then 8 speeds per batch "
                         f"to {resolution_kph:g} km/h; the highest pass below the first failure",
                         "strike": "a body corner (roll and pitch neglected) outside a gated "
-                        "section's lines within its x-range"}}
-    return Verdict(f"iso3888-{part}", data, records,
-                   headline="no speed passed" if best is None else
-                   f"highest entry speed passed {best:.1f} km/h")
+                        "section's lines within its x-range",
+                        "failure": "a validity event, a spin (sideslip > "
+                        f"{SPIN_DEG:g} deg in the course), a cone strike, not reaching the "
+                        f"course end, or the speed below {MIN_SPEED_FRACTION:.0%} of the entry "
+                        "speed before it",
+                        "bound": "a point mass (|a| <= mu g, no force along the path: "
+                        "coasting, drag neglected) carrying the body's corners on the path of "
+                        f"least peak curvature through the corridor: R = "
+                        f"{bound.path.least_radius:.1f} m, mu = {bound.mu:g}, sqrt(mu g R)"}}
+    headline = ("no speed passed" if best is None else
+                f"highest entry speed passed {best:.1f} km/h, "
+                f"{100 * best / bound.speed_kph:.0f} % of the point-mass bound "
+                f"{bound.speed_kph:.1f} km/h")
+    return Verdict(f"iso3888-{part}", data, records, headline=headline)

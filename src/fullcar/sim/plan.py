@@ -322,16 +322,24 @@ class RunPlan:
         """An AMC previews deterministically: the run needs its preliminary pass."""
         return any(a is not None and a.multipass for a in self.amcs)
 
-    def further_passes(self, run, out, nvalid, dec: int) -> None:
-        """After the first pass ``run(CP)``: the passes the controllers plan for themselves,
-        i.e. the AMC's deterministic preview (:func:`fullcar.control.deterministic_preview`:
-        preliminary pass, tables from its logged moments, the final pass), none otherwise.
-        ``out`` the logged signals (every ``dec``-th sample), ``nvalid`` each run's valid
-        samples."""
+    @property
+    def preliminary_steps(self) -> int:
+        """Run samples per sample of the deterministic preview's preliminary pass (1: the run's
+        own sample; :class:`fullcar.control.DeterministicPreview`)."""
+        a = next((a for a in self.amcs if a is not None and a.multipass), None)
+        return 1 if a is None else a.preview_settings.preliminary_steps(self.req.dt)
+
+    def further_passes(self, run, out, nvalid, dec: int, first=None) -> None:
+        """After the first pass: the passes the controllers plan for themselves, i.e. the AMC's
+        deterministic preview (:func:`fullcar.control.deterministic_preview`: tables from the
+        preliminary pass's logged moments, the final pass), none otherwise. ``run(CP)`` a pass
+        into ``out`` (the logged signals, every ``dec``-th sample; ``nvalid`` each run's valid
+        samples); ``first`` (signals, valid samples, rows per sample) of a preliminary pass run
+        apart at a coarser sample, None when ``run(CP)`` was it."""
         if self.deterministic:
             self.meta["preview_passes"] = deterministic_preview(
                 self.amcs, run, self.rebuild, out, nvalid, road=self.preview_road,
-                dt=self.req.dt, dec=dec)
+                dt=self.req.dt, dec=dec, first=first)
 
     def rebuild(self, tables) -> np.ndarray:
         """The controllers' packed parameters with the AMC's deterministic preview tables."""
@@ -396,6 +404,7 @@ def plan(req: Request, *, stepped: bool = False) -> RunPlan:
                 amcs, bound, lin, meta)
     if p.deterministic and not stepped and req.method == "rk4":
         p.preview_road = _preview_road(req, nout)
+        p.preliminary_steps  # noqa: B018 (a sample that is no multiple of dt fails here)
     return p
 
 

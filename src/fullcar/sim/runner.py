@@ -6,6 +6,8 @@ Python here configures and validates; all arithmetic runs in the compiled kernel
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .. import _cache
@@ -139,20 +141,41 @@ def _integrate(p: RunPlan):
 def _run(p: RunPlan):
     """The compiled loop over the plan, then the passes its controllers ask for."""
     req = p.req
-    nb = req.nb
     run_dec = req.dec if req.dec > 0 else (4 if p.deterministic else 0)
-    nrec = 1 if run_dec == 0 else (p.nout - 1) // run_dec + 1
-    out = np.empty((nb, nrec, N_SIG))
-    xout = np.empty((nb, nrec, _NX[req.model]))
-    rec = np.empty((nb, LR.N_RECORD))
+    run, (out, xout, rec) = _pass(p, run_dec)
+    _cache.compile_notice()
+    k = p.preliminary_steps
+    if k > 1:  # the deterministic preview's preliminary pass at its own, coarser sample
+        first = _preliminary(p, k)
+    else:
+        run(p.CP)
+        first = None
+    p.further_passes(run, out, rec[:, LR.E_NVALID], run_dec, first=first)
+    return out, xout, rec, req.dec
+
+
+def _pass(p: RunPlan, dec: int):
+    """run(CP) for the plan's runs logged every ``dec`` samples (0: metrics only) and the arrays
+    it fills: signals (nb, nrec, N_SIG), states (nb, nrec, nx), records (nb, N_RECORD)."""
+    req = p.req
+    nrec = 1 if dec == 0 else (p.nout - 1) // dec + 1
+    outputs = (np.empty((req.nb, nrec, N_SIG)), np.empty((req.nb, nrec, _NX[req.model])),
+               np.empty((req.nb, LR.N_RECORD)))
     cfg = LR.RUN_CONFIG.pack({"model": MODELS[req.model], "tire": req.tire_spec[1],
                               "ctrl": p.ctrl_code, "nsub": p.nsub, "nout": p.nout,
-                              "dec": run_dec}).astype(np.int64)
-    run = _runner(p, cfg, Tables(*pad_maneuvers(req.mans), req.mi), (out, xout, rec))
-    _cache.compile_notice()
-    run(p.CP)
-    p.further_passes(run, out, rec[:, LR.E_NVALID], run_dec)
-    return out, xout, rec, req.dec
+                              "dec": dec}).astype(np.int64)
+    return _runner(p, cfg, Tables(*pad_maneuvers(req.mans), req.mi), outputs), outputs
+
+
+def _preliminary(p: RunPlan, k: int):
+    """The deterministic preview's preliminary pass with ``k`` run samples per sample
+    (:attr:`.DeterministicPreview.preliminary_sample_s`: plant step and controllers at k dt,
+    the AMC holding its preview), logged every sample: its signals, valid samples counted in
+    run samples, and ``k`` (the run samples per logged row)."""
+    q = plan(dataclasses.replace(p.req, dt=p.req.dt * k, dec=1, substeps=None))
+    run, (out, _, rec) = _pass(q, 1)
+    run(q.CP)
+    return out, (rec[:, LR.E_NVALID] - 1) * k + 1, k
 
 
 def _runner(p: RunPlan, cfg, man, outputs):
