@@ -77,8 +77,9 @@ def test_a_10_ms_preliminary_pass_errs_less_than_the_preview_itself(oversteer):
     man = library.get("integrated")
 
     def run(preview, dt=DT):
+        amc = ConstrainedAMC(oversteer, preview=preview)
         return fullcar.simulate(oversteer, man, tire="combined", dt=dt,
-                                control=[ESC(oversteer), ConstrainedAMC(oversteer, preview=preview)])
+                                control=[ESC(oversteer), amc])
 
     exact, final, coarse = run("hold"), run("deterministic"), run("hold", 2 * DT)
     for name in ("roll_moment", "pitch_moment"):

@@ -84,9 +84,10 @@ class _Track:
 @pytest.mark.parametrize("part", [1, 2])
 def test_planned_paths_keep_the_body_inside_the_lines(part):
     """The course's strike detector (independent of the planner's linearisation) finds no
-    strike deeper than round-off along the bound's path with the body heading along it; the driver's path keeps
-    DRIVER_MARGIN for every body heading of its sideslip envelope; the bound's path is tight
-    (some corner within 1 cm of a line) and bends less than the driver's."""
+    strike deeper than round-off along the bound's path with the body heading along it; the
+    driver's path keeps DRIVER_MARGIN for every body heading of its sideslip envelope; the
+    bound's path is tight (some corner within 1 cm of a line) and bends less than the
+    driver's."""
     car = fullcar.vehicle("sedan")
     crs = course(part, car.width)
     bound = crs.bound(car)

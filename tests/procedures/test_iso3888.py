@@ -113,6 +113,10 @@ def test_iso3888_from_the_command_line(tmp_path):
     v = json.loads((out / "verdict.json").read_text())
     assert rc == (0 if v["pass"] else 1)
     assert v["procedure"] == "iso3888-2" and "lanes" in v
+    assert v["point_mass_bound_kph"] > 0 and len(v["planned_path_m"]) > 50
+    assert all("pass" in r and "reason" in r and "why" in r for r in v["runs"])
+    page = (out / "index.html").read_text()
+    assert "<th>reason</th>" in page and "fraction_of_bound" in page
     assert (out / "iso3888_course.png").is_file() and (out / "index.html").is_file()
     assert main(["test", "iso3888-1", "--speed-kph", "80", "--out", str(tmp_path / "x")]) == 2
 

@@ -372,10 +372,14 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
     lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
               "y_left_m": s.y_left} for s in crs.sections]
     bound = crs.bound(car)
+    planned = (crs.planned_path(car)[1] if driver == "corridor" or callable(driver)
+               else None)
     data = {"procedure": f"iso3888-{part}", "pass": best is not None,
             "highest_speed_kph": best, "point_mass_bound_kph": bound.speed_kph,
             "fraction_of_bound": None if best is None else best / bound.speed_kph,
             "course": crs.name, "lanes": lanes, "approach_m": APPROACH,
+            "planned_path_m": None if planned is None else
+            np.column_stack([planned.x, planned.y])[::4].tolist(),
             "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "reason",
                                         "why", "events", "max_abs_ay_mps2",
                                         "max_abs_swa_deg")}

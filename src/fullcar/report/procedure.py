@@ -79,10 +79,13 @@ def write_procedure(out: Path, verdict: Verdict, vehicle_name: str) -> list[str]
         if shown:
             approach = verdict["approach_m"]
             name = "iso3888_course.png"
-            course_figure(verdict["lanes"], {
+            traces = {
                 f"{x.row['speed_kph']:.1f} km/h ({'pass' if x.row['pass'] else 'fail'})":
-                (x.result["x"] - approach, x.result["y"]) for x in shown}, out / name,
-                verdict["course"])
+                (x.result["x"] - approach, x.result["y"]) for x in shown}
+            if verdict.get("planned_path_m"):
+                xy = np.asarray(verdict["planned_path_m"])
+                traces["planned path"] = (xy[:, 0], xy[:, 1])
+            course_figure(verdict["lanes"], traces, out / name, verdict["course"])
             files.append(name)
     body = dict(verdict.data, vehicle=vehicle_name)
     write_text(out / "verdict.json", json.dumps(json_ready(body), indent=2))
