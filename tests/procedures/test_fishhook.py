@@ -36,6 +36,8 @@ def test_fishhook_profile_and_roll_rate_trigger(tmp_path):
         assert not row["dwell_timed_out"] and 0.1 < row["dwell_s"] < 1.0
         assert row["tip_up"] == (row["inside_lift_max_m"] >= 0.0508 or "roll_limit" in
                                  row["event"])
+        assert row["pass"] is not row["tip_up"]
+        assert row["reason"] == ("tip_up" if row["tip_up"] else None)
         assert np.abs(csv[:, 1]).max() == pytest.approx(6.5 * v["A_deg"], rel=1e-9)
     car = fullcar.vehicle("neutral")
     r = fishhook(car).runs[0]

@@ -74,6 +74,14 @@ def test_a_judged_row_carries_the_regulations_quantities():
         == {"direction": "ccw", "amplitude_deg": 100.0, "t_bos_s": 1.2, "t_cos_s": 2.4,
             "ratio_cos_1_00": 0.2, "ratio_cos_1_75": 0.1, "lateral_displacement_m": 2.0}
     assert row["yaw_rate_peak_rad_s"] == pytest.approx(math.radians(30.0)) and row["pass"]
+    assert row["reason"] is None
+    # each criterion failed on purpose gives its reason (the first failed one)
+    for kw, reason in (({"ratio_cos_1_00": 0.36}, "stability_1"),
+                       ({"ratio_cos_1_75": 0.21}, "stability_2"),
+                       ({"lateral_displacement_m": 1.8}, "responsiveness"),
+                       ({"ratio_cos_1_00": 0.36, "ratio_cos_1_75": 0.21}, "stability_1")):
+        bad = S.judge_swd(dataclasses.replace(m, **kw), 100.0, 20.0, "ccw")
+        assert not bad["pass"] and bad["reason"] == reason, kw
     assert row["responsiveness_applies"] and S.judge_swd(m, 99.9, 20.0, "ccw")[
         "responsiveness_applies"] is False  # from 5 A = 100 deg on
 

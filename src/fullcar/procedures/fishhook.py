@@ -99,6 +99,7 @@ def fishhook(car: Vehicle, *, control=None, tire: str = "combined", iterations: 
             continue  # the series stops at the first tip-up per direction
         tip, lift = _tip_up(r, direction)
         row = {"direction": direction, "speed_kph": speed, "amplitude_deg": amp,
+               "pass": not tip, "reason": "tip_up" if tip else None,
                "dwell_s": tc - t_hold, "dwell_timed_out": late,
                "tip_up": tip, "inside_lift_max_m": lift,
                "roll_max_deg": float(np.degrees(np.abs(r["roll"]).max())),

@@ -131,14 +131,14 @@ def fmvss126(car: Vehicle, *, control=None, tire: str = "combined", window_g=(0.
         label = f"swd_{direction}_{amp:.1f}"
         if r.events:
             row = {"direction": direction, "amplitude_deg": amp, "pass": False,
-                   "event": str(r.events[0])}
+                   "reason": "event", "event": str(r.events[0])}
         else:
             try:
                 m = process_swd(r.time, swa, np.degrees(r["yaw_rate"]), r["ay"], direction)
                 row = judge_swd(m, amp, a_deg, direction, mass_class)
             except InputError as e:  # e.g. the yaw rate never reverses: not a pass
                 row = {"direction": direction, "amplitude_deg": amp, "pass": False,
-                       "event": f"not measurable: {e}"}
+                       "reason": "not_measurable", "event": f"not measurable: {e}"}
         rows.append(row)
         runs.append(RunRecord(label, r, swa, row))
     data = {"procedure": "fmvss126", "pass": all(x["pass"] for x in rows), "A_deg": a_deg,

@@ -183,7 +183,9 @@ def judge_swd(m: SWDMetrics, amplitude_deg: float, a_deg: float, direction: str,
               mass_class: str = "light") -> dict:
     """The three criteria of procedures.md 1.6 for one run: both yaw-rate ratios <= their limits
     (every run) and, for amplitudes >= 5 A, |Y(BOS + 1.07 s)| >= 1.83 m (1.52 m above 3,500 kg)
-    in the first lobe's direction."""
+    in the first lobe's direction. ``reason``: None when the run passes, else the first
+    criterion it fails ("stability_1": r(COS + 1.00 s), "stability_2": r(COS + 1.75 s),
+    "responsiveness")."""
     s = SIGN[direction]
     applies = amplitude_deg >= 5.0 * a_deg - 1e-9
     lim = DISPLACEMENT_MIN_M[choice("mass class", mass_class, DISPLACEMENT_MIN_M)]
@@ -196,4 +198,7 @@ def judge_swd(m: SWDMetrics, amplitude_deg: float, a_deg: float, direction: str,
             "lateral_displacement_m": m.lateral_displacement_m,
             "responsiveness_applies": bool(applies), "stability_1_pass": bool(ok1),
             "stability_2_pass": bool(ok2), "responsiveness_pass": bool(ok3),
-            "pass": bool(ok1 and ok2 and ok3)}
+            "pass": bool(ok1 and ok2 and ok3),
+            "reason": (None if ok1 and ok2 and ok3 else
+                       "stability_1" if not ok1 else "stability_2" if not ok2 else
+                       "responsiveness")}

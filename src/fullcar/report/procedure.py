@@ -188,7 +188,8 @@ def _page(v: dict, files: list[str]) -> str:
     rows = "".join(
         "<tr>" + "".join(f"<td>{e(_fmt(x.get(k)))}</td>" for k in
                          ("direction", "amplitude_deg", "ratio_cos_1_00", "ratio_cos_1_75",
-                          "lateral_displacement_m", "responsiveness_applies", "pass"))
+                          "lateral_displacement_m", "responsiveness_applies", "pass",
+                          "reason"))
         + "</tr>" for x in measured)
     events = "".join(f"<tr><td>{e(x['direction'])}</td><td>{x['amplitude_deg']:g}</td>"
                      f"<td>{e(x['event'])}</td></tr>" for x in stopped)
@@ -212,6 +213,7 @@ def _page(v: dict, files: list[str]) -> str:
             "<h2>Sine with dwell, measured runs</h2><table><tr><th>direction</th>"
             "<th>amplitude [deg]</th><th>r(COS+1.00)</th><th>r(COS+1.75)</th>"
             "<th>Y(BOS+1.07) [m]</th><th>responsiveness applies</th><th>pass</th>"
+            "<th>failed criterion</th>"
             f"</tr>{rows}</table><h2>Slowly increasing steer</h2><table><tr><th>run</th>"
             "<th>A [deg]</th><th>slope [deg/(m/s^2)]</th><th>R^2</th><th>speed error "
             f"[km/h]</th></tr>{sis}</table><h2>Choices</h2><ul>{choices}</ul>"
