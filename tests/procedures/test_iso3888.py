@@ -113,7 +113,7 @@ def test_iso3888_from_the_command_line(tmp_path):
     v = json.loads((out / "verdict.json").read_text())
     assert rc == (0 if v["pass"] else 1)
     assert v["procedure"] == "iso3888-2" and "lanes" in v
-    assert v["point_mass_bound_kph"] > 0 and len(v["planned_path_m"]) > 50
+    assert v["point_mass_bound_kph"] > 0 and len(v["driver_path_m"]) > 50
     assert all("pass" in r and "reason" in r and "why" in r for r in v["runs"])
     page = (out / "index.html").read_text()
     assert "<th>reason</th>" in page and "fraction_of_bound" in page

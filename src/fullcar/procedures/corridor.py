@@ -123,19 +123,19 @@ def plan_path(corridor: Corridor, corners, *, x_start: float, x_end: float,
     arms = tuple(a for a in (-lag, lead) if a != 0.0) or (0.0,)
     for it in range(ITERATIONS):
         rows = _Rows()
+        wk = np.cos(psi) ** 3 / ds**2  # kappa_i = wk_i (y_{i+1} - 2 y_i + y_{i-1})
         # variables: y (n), t, u (n) with |kappa_i| <= u_i <= t
         for i in range(1, n - 1):
-            k = math.cos(psi[i]) ** 3 / ds**2
+            k = wk[i]
             rows.add([(i - 1, k), (i, -2 * k), (i + 1, k), (n + 1 + i, -1.0)], 0.0)
             rows.add([(i - 1, -k), (i, 2 * k), (i + 1, -k), (n + 1 + i, -1.0)], 0.0)
             rows.add([(n + 1 + i, 1.0), (n, -1.0)], 0.0)
         if curvature_rate is not None:
             for i in range(1, n - 2):
-                ka = math.cos(psi[i]) ** 3 / ds**2
-                kb = math.cos(psi[i + 1]) ** 3 / ds**2
+                ka, kb = wk[i], wk[i + 1]
                 rows.both([(i - 1, -ka), (i, 2 * ka + kb), (i + 1, -ka - 2 * kb), (i + 2, kb)],
                           curvature_rate * ds, curvature_rate * ds)
-        _corner_rows(rows, corridor, corners, x, y, psi, arms, margin, ds)
+        _corner_rows(rows, corridor, corners, (x, y, psi, wk), arms, margin, ds)
         a_ub = sparse.csr_matrix((rows.vals, (rows.rows, rows.cols)),
                                  shape=(len(rows.ub), 2 * n + 1))
         cost = np.concatenate([np.zeros(n), [1.0], np.full(n, 1e-3 * ds)])
@@ -172,17 +172,18 @@ class _Rows:
         self.add([(c, -v) for c, v in coefs], lo)
 
 
-def _corner_rows(rows: _Rows, corridor, corners, x, y, psi, arms, margin, ds) -> None:
-    """Each corner's corridor limits at each node, linearised about the path (x, y) of heading
-    psi, for each body heading psi + sgn kappa, sgn in ``arms``: the corner's lateral position
-    Y = y_i + bx sin th + by cos th about th0, with psi - psi0 ~ cos^2 psi0 (y' - tan psi0) and
-    th - th0 = psi - psi0 + sgn (kappa - kappa0), is linear in y; its course position is taken
-    at th0."""
+def _corner_rows(rows: _Rows, corridor, corners, path, arms, margin, ds) -> None:
+    """Each corner's corridor limits at each node, linearised about ``path`` = (x, y, heading psi,
+    curvature weights wk = cos^3 psi / ds^2), for each body heading psi + sgn kappa, sgn in
+    ``arms``: the corner's lateral position Y = y_i + bx sin th + by cos th about th0, with psi
+    - psi0 ~ cos^2 psi0 (y' - tan psi0) and th - th0 = psi - psi0 + sgn (kappa - kappa0), is
+    linear in y; its course position is taken at th0."""
+    x, y, psi, wk = path
     n = x.size
     kap0 = np.zeros(n)
-    kap0[1:-1] = np.cos(psi[1:-1]) ** 3 * np.diff(y, 2) / ds**2
+    kap0[1:-1] = wk[1:-1] * np.diff(y, 2)
     for i in range(1, n - 1):
-        c0, w = math.cos(psi[i]), math.cos(psi[i]) ** 3 / ds**2
+        c0, w = math.cos(psi[i]), wk[i]
         for sgn in arms:
             th = psi[i] + sgn * kap0[i]
             st, ct = math.sin(th), math.cos(th)

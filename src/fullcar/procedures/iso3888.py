@@ -244,6 +244,15 @@ def _driver(driver, crs: Course, car: Vehicle, part: int):
     return driver(crs.planned_path(car)[0], part) if callable(driver) else driver
 
 
+def _path_points(drv, approach: float, step: float = 1.0) -> list | None:
+    """The driver's path in course coordinates, about every ``step`` m (None without one)."""
+    path = getattr(drv, "path", None)
+    if not isinstance(path, Path):
+        return None
+    every = max(int(round(step / max(float(np.mean(np.diff(path.s))), 1e-9))), 1)
+    return np.column_stack([path.x - approach, path.y])[::every].tolist()
+
+
 def failure_reasons(result, strikes: list[dict], crs: Course, *,
                     approach: float = APPROACH) -> list[dict]:
     """Why a run failed (empty: it passed), in :data:`REASONS` order: a validity event (the
@@ -254,10 +263,10 @@ def failure_reasons(result, strikes: list[dict], crs: Course, *,
     xc = result["x"] - approach
     inside = (xc >= 0.0) & (xc <= crs.length)
     out = []
-    for e in getattr(result, "events", []):
-        out.append({"reason": "event", "why": f"stopped by a validity event: {e}",
-                    "event": str(e)})
-        break
+    events = getattr(result, "events", [])
+    if events:
+        out.append({"reason": "event", "why": f"stopped by a validity event: {events[0]}",
+                    "event": str(events[0])})
     beta = np.degrees(np.abs(np.arctan2(result["v"], np.maximum(np.abs(result["u"]), 0.1))))
     if inside.any() and beta[inside].max() > SPIN_DEG:
         b = float(beta[inside].max())
@@ -372,14 +381,11 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
     lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
               "y_left_m": s.y_left} for s in crs.sections]
     bound = crs.bound(car)
-    planned = (crs.planned_path(car)[1] if driver == "corridor" or callable(driver)
-               else None)
     data = {"procedure": f"iso3888-{part}", "pass": best is not None,
             "highest_speed_kph": best, "point_mass_bound_kph": bound.speed_kph,
             "fraction_of_bound": None if best is None else best / bound.speed_kph,
             "course": crs.name, "lanes": lanes, "approach_m": APPROACH,
-            "planned_path_m": None if planned is None else
-            np.column_stack([planned.x, planned.y])[::4].tolist(),
+            "driver_path_m": _path_points(drv, APPROACH),
             "runs": [{k: x[k] for k in ("speed_kph", "entry_speed_kph", "pass", "reason",
                                         "why", "events", "max_abs_ay_mps2",
                                         "max_abs_swa_deg")}

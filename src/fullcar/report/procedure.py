@@ -82,9 +82,9 @@ def write_procedure(out: Path, verdict: Verdict, vehicle_name: str) -> list[str]
             traces = {
                 f"{x.row['speed_kph']:.1f} km/h ({'pass' if x.row['pass'] else 'fail'})":
                 (x.result["x"] - approach, x.result["y"]) for x in shown}
-            if verdict.get("planned_path_m"):
-                xy = np.asarray(verdict["planned_path_m"])
-                traces["planned path"] = (xy[:, 0], xy[:, 1])
+            if verdict.get("driver_path_m"):
+                xy = np.asarray(verdict["driver_path_m"])
+                traces["driver's path"] = (xy[:, 0], xy[:, 1])
             course_figure(verdict["lanes"], traces, out / name, verdict["course"])
             files.append(name)
     body = dict(verdict.data, vehicle=vehicle_name)
