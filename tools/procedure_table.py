@@ -75,21 +75,34 @@ def lane_rows() -> None:
 
 
 def driver_rows() -> None:
+    """The corridor driver with each of its choices undone in turn (an ablation), the earlier
+    drivers, on the sedan."""
+    import dataclasses
+
     from fullcar.control import PreviewDriver
     from fullcar.control import SpeedControl
     from fullcar.procedures.iso3888 import APPROACH
+    from fullcar.procedures.iso3888_drivers import corridor_driver
 
-    def macadam(preview, lag=0.0):
+    def variant(**changes):
         def make(path, part):
-            return PreviewDriver(path=path, preview=preview, points=10, lag=lag,
-                                 max_swa_rate_deg_s=1000.0, speed=SpeedControl(
-                                     release_station=APPROACH if part == 2 else None))
+            return dataclasses.replace(corridor_driver(path, part), **changes)
         return make
 
-    drivers = [("corridor (default: MacAdam 0.2 s on the planned path)", "corridor"),
-               ("MacAdam 0.15 s, planned path", macadam(0.15)),
-               ("MacAdam 0.3 s, planned path", macadam(0.3)),
-               ("MacAdam 0.2 s + 0.05 s lag, planned path", macadam(0.2, 0.05)),
+    def macadam(path, part):  # the corridor driver of fullcar 0.3.0
+        return PreviewDriver(path=path, preview=0.2, points=10, max_swa_rate_deg_s=1000.0,
+                             speed=SpeedControl(release_station=APPROACH if part == 2
+                                                else None))
+
+    drivers = [("corridor (default)", "corridor"),
+               ("constant steer over the window", variant(steer_profile="constant")),
+               ("linear model", variant(model="linear")),
+               ("c.g. steered", variant(reference_point=0.0)),
+               ("no front slip limit", variant(front_slip_limit=None)),
+               ("preview 0.4 s", variant(preview=0.4)),
+               ("preview 0.8 s", variant(preview=0.8)),
+               ("+ 0.05 s steering lag", variant(lag=0.05)),
+               ("MacAdam 0.2 s, linear, constant (0.3.0's corridor driver)", macadam),
                ("centreline (0.2: MacAdam 0.6 s on the centre line)", "centreline")]
     print("| driver | sedan -2 passive | sedan -2 ESC | sedan -1 passive | sedan -1 ESC |")
     print("|---|---|---|---|---|")

@@ -2,9 +2,10 @@
 ISO 3888-2 obstacle avoidance with a driver in the loop
 =======================================================
 
-The ISO 3888-2 double lane change on the ``sedan`` preset with the production ESC: a MacAdam
-preview driver (0.2 s, a steering robot's limits) follows a path planned for the car's body
-through the corridor, holds the speed to the entry and coasts through; a run passes when no
+The ISO 3888-2 double lane change on the ``sedan`` preset with the production ESC: an optimal
+preview driver (0.6 s, a steer ramp over the window, a saturating tire model, the neutral
+point steered, a steering robot's limits) follows a path planned for the car's body through
+the corridor for its speed, holds the speed to the entry and coasts through; a run passes when no
 corner of the body's plan view crosses a gated section's lines, no validity event stops it,
 it does not spin and it reaches the end at speed. The procedure searches the highest entry
 speed passed and gives it as a fraction of a point-mass bound (sqrt(mu g R) on the path of
@@ -16,6 +17,7 @@ lowest failure above it with its reason. The speed belongs to the car and the dr
 import os
 
 import matplotlib.pyplot as plt
+import numpy as np
 
 import fullcar
 from fullcar.procedures import course
@@ -37,8 +39,8 @@ fig, ax = plt.subplots(figsize=(10, 3.6))
 for lane in v["lanes"]:
     for y in (lane["y_right_m"], lane["y_left_m"]):
         ax.plot([lane["x0_m"], lane["x1_m"]], [y, y], "k-", lw=2)
-path, _ = iso3888_course.planned_path(car)
-ax.plot(path.x - v["approach_m"], path.y, color="0.6", lw=1, label="planned path")
+path = np.array(v["driver_path_m"])  # the path planned for the highest pass's speed bin
+ax.plot(path[:, 0], path[:, 1], color="0.6", lw=1, label="planned path")
 for speed, style in ((best, "g-"), (fails[0] if fails else None, "r--")):
     if speed is None:
         continue

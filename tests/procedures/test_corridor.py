@@ -17,6 +17,7 @@ from fullcar.procedures.corridor import point_mass_bound
 from fullcar.procedures.iso3888 import APPROACH
 from fullcar.procedures.iso3888 import DRIVER_MARGIN
 from fullcar.procedures.iso3888 import RUN_OUT
+from fullcar.procedures.iso3888_drivers import heading_envelope
 
 
 def _arc_corridor(radius, angle_deg, half_width, lead=10.0, dx=0.01):
@@ -81,17 +82,24 @@ class _Track:
         return self._s[k]
 
 
-@pytest.mark.parametrize("part", [1, 2])
-def test_planned_paths_keep_the_body_inside_the_lines(part):
+def _heading(plan, xs, d):
+    """The planned path's heading (rad) at the points xs + d (m) of its polyline."""
+    return np.interp(xs + d, plan.x, np.arctan(np.gradient(plan.y, plan.x)))
+
+
+@pytest.mark.parametrize("part, speed", [(1, 90.0), (2, 30.0), (2, 72.0)])
+def test_planned_paths_keep_the_body_inside_the_lines(part, speed):
     """The course's strike detector (independent of the planner's linearisation) finds no
     strike deeper than round-off along the bound's path with the body heading along it; the
-    driver's path keeps DRIVER_MARGIN for every body heading of its sideslip envelope; the
-    bound's path is tight (some corner within 1 cm of a line) and bends less than the
-    driver's."""
+    driver's path for a speed bin keeps DRIVER_MARGIN (less 5 mm) with the body along the
+    path's heading at each of its heading points, on the polyline the driver follows sampled
+    every 1 cm (a corner crossing a gate's end between two nodes is seen); a path planned with
+    the body along the tangent breaks the margin for the slow bin's heading (the envelope has
+    teeth); the bound's path is tight and bends less than the driver's."""
     car = fullcar.vehicle("sedan")
     crs = course(part, car.width)
     bound = crs.bound(car)
-    path, plan = crs.planned_path(car)
+    path, plan = crs.planned_path(car, speed)
     x = bound.path.x + APPROACH
     psi = np.arctan(np.gradient(bound.path.y, bound.path.x))
     # the optimum touches the lines: at most round-off beyond them
@@ -102,17 +110,24 @@ def test_planned_paths_keep_the_body_inside_the_lines(part):
             m = (X >= s.x0) & (X <= s.x1)
             gaps.append(min((s.y_left - Y[m]).min(), (Y[m] - s.y_right).min()))
     assert min(gaps) < 0.01
-    psi_p = np.arctan(np.gradient(plan.y, plan.x))
-    lr = car.cg_to_rear_axle
-    for arm in (-lr, 0.0, lr / 3):
-        yaw = psi_p + arm * plan.curvature
-        shrunk = type(crs)(crs.name, crs.width, tuple(
-            type(s)(s.name, s.x0, s.x1, s.y_right + DRIVER_MARGIN - 0.005,
-                    s.y_left - DRIVER_MARGIN + 0.005) for s in crs.sections))
-        assert shrunk.strikes(_Track(plan.x + APPROACH, plan.y, yaw), car) == [], arm
+    shrunk = type(crs)(crs.name, crs.width, tuple(
+        type(s)(s.name, s.x0, s.x1, s.y_right + DRIVER_MARGIN[part] - 0.005,
+                s.y_left - DRIVER_MARGIN[part] + 0.005) for s in crs.sections), part=part)
+    xs = np.arange(plan.x[0], plan.x[-1], 0.01)
+    ys = np.interp(xs, plan.x, plan.y)
+    points = heading_envelope(car, speed, "combined")
+    for d in points:
+        assert shrunk.strikes(_Track(xs + APPROACH, ys, _heading(plan, xs, d)), car) == [], d
     assert plan.least_radius < bound.path.least_radius
     assert path.x[0] == pytest.approx(0.0) and path.x[-1] == pytest.approx(
         APPROACH + crs.length + RUN_OUT, abs=0.25)
+    if speed == 30.0:
+        tangent = plan_path(crs.corridor(), car.body_corners, x_start=plan.x[0],
+                            x_end=plan.x[-1], margin=DRIVER_MARGIN[part], curvature_rate=0.0045,
+                            heading_points=(0.0,), ds=0.5)
+        yt = np.interp(xs, tangent.x, tangent.y)
+        assert shrunk.strikes(_Track(xs + APPROACH, yt, _heading(tangent, xs, points[0])),
+                              car)
 
 
 def test_the_bound_grows_as_the_square_root_of_friction():

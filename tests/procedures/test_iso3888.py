@@ -18,6 +18,7 @@ from fullcar.procedures import iso4138
 from fullcar.procedures.iso3888 import APPROACH
 from fullcar.procedures.iso3888 import REASONS
 from fullcar.procedures.iso3888 import failure_reasons
+from fullcar.procedures.iso3888_drivers import heading_envelope
 
 
 def test_courses_follow_the_standard_tables():
@@ -136,10 +137,11 @@ def test_each_failure_reason_is_found_on_a_run_made_to_fail_that_way():
     reasons' order; a clean run gives none."""
     car = fullcar.vehicle("neutral")
     crs = course(2, car.width)
-    plan = crs.planned_path(car)[1]  # inside the lines with the body along it
+    plan = crs.planned_path(car, 30.0)[1]  # inside the lines, the body along its envelope
     x = plan.x + APPROACH
     y0 = plan.y
-    yaw0 = np.arctan(np.gradient(plan.y, plan.x))
+    d = heading_envelope(car, 30.0)[0]
+    yaw0 = np.interp(plan.x + d, plan.x, np.arctan(np.gradient(plan.y, plan.x)))
     zero = np.zeros(x.size)
     u = np.full(x.size, 15.0)
 
@@ -165,6 +167,21 @@ def test_each_failure_reason_is_found_on_a_run_made_to_fail_that_way():
     assert why(u=slow)[0] == ["speed_below_minimum"]
     assert why(y=y0 + 0.4, events=["x"], v=slide)[0] == ["event", "spin", "cone_strike"]
     assert set(REASONS) == {"event", "spin", "cone_strike", "not_at_end", "speed_below_minimum"}
+
+
+def test_the_sedan_with_the_esc_reaches_85_percent_of_the_point_mass_bound():
+    """Issue 32's acceptance: on ISO 3888-2 the sedan preset with the production ESC passes
+    at least 85 % of the point-mass bound's entry speed, and no failed run below the highest
+    pass is a cone strike inside section 1 (the driver cutting the first gate); the bound is
+    above every passed speed."""
+    v = iso3888(fullcar.vehicle("sedan"), part=2, control="esc")
+    assert v["fraction_of_bound"] >= 0.85
+    best = v["highest_speed_kph"]
+    below = [r for r in v["runs"] if not r["pass"] and r["speed_kph"] < best]
+    assert not [r for r in below if r["first_strike"]
+                and r["first_strike"]["section"] == "1"], below
+    assert all(r["speed_kph"] < v["point_mass_bound_kph"] for r in v["runs"] if r["pass"])
+    assert "steer ramp" in v["choices"]["driver"]
 
 
 def test_every_run_has_a_pass_flag_and_a_failed_one_its_reason():

@@ -26,10 +26,16 @@ from .builtin import BuiltinController
 from .builtin import PackContext
 from .driver_kernels import DRV_MACADAM
 from .driver_kernels import DRV_POINT
+from .driver_kernels import model_tuple
+from .driver_kernels import neutral_point
 from .esc import plant_stiffnesses
 from .step import CTRL_DRIVER
 
 MAX_PATH_POINTS = 200_000
+STEER_PROFILES = ("constant", "ramp")
+"""The optimal preview's steer over its window."""
+MODELS = ("linear", "saturating")
+"""The optimal preview's single-track model."""
 
 
 class Path:
@@ -241,13 +247,20 @@ class PointFollower(_Driver):
 
 @dataclass(frozen=True, kw_only=True)
 class PreviewDriver(_Driver):
-    """MacAdam's optimal preview driver (IEEE Trans. SMC-11(6), 1981): the constant steer over
-    the preview window that minimises the squared lateral path error at ``points`` instants
-    evenly spaced over (0, ``preview``] s, predicted with a linear single-track model of the
-    vehicle (total mass, yaw inertia and axle distances about the composite c.g., axle cornering
-    stiffness = twice the simulation tire's cornering stiffness at the static loads unless
-    given) at the current
-    speed. ``points`` = 1 is the single-point preview driver."""
+    """MacAdam's optimal preview driver (IEEE Trans. SMC-11(6), 1981): the steer over the
+    preview window that minimises the squared lateral path error of the steered point at
+    ``points`` instants evenly spaced over (0, ``preview``] s, predicted with a single-track
+    model of the vehicle (total mass, yaw inertia and axle distances about the composite c.g.,
+    axle cornering stiffness = twice the simulation tire's cornering stiffness at the static
+    loads unless given) at the current speed. The defaults are MacAdam's driver: a constant
+    steer over the window, a linear model, the c.g. steered, no slip limit; ``points`` = 1 is
+    the single-point preview driver. The options (docs/drivers.md): a steer ramp over the
+    window (``steer_profile="ramp"``: it can plan a steering reversal inside a long window
+    without cutting the corner before it), axle forces that saturate at the tire's peak
+    (``model="saturating"``: the driver knows more steer gives no more force), the point of no
+    steady-state sideslip steered (``reference_point="neutral"``: the rear axle at low speed,
+    so the body's heading is the path's there), and a front slip angle limit (``"peak"``: no
+    steer beyond the front tire's peak, as a skilled driver does)."""
 
     name = "macadam"
     preview: float = param(0.8, unit="s", doc="preview time T", lo=0.05, hi=5)
@@ -260,16 +273,64 @@ class PreviewDriver(_Driver):
                                                    "stiffness of the model (default: the "
                                                    "plant tire's, both tires)",
                                                    lo=0, lo_open=True, optional=True)
+    steer_profile: str = field(default="constant", metadata={
+        "doc": "the steer over the window: 'constant' (MacAdam's) or 'ramp' (d0 + d1 t / T)"})
+    model: str = field(default="linear", metadata={
+        "doc": "'linear' or 'saturating' (each axle's force saturates at the simulation "
+               "tire's peak at the static load)"})
+    reference_point: float | str = field(default=0.0, metadata={
+        "doc": "the steered point: m ahead of the c.g. (within [-10, 10]), or 'neutral' (the "
+               "point of no steady-state sideslip at the current speed)"})
+    front_slip_limit: float | str | None = field(default=None, metadata={
+        "doc": "largest front slip angle the steer may demand: None (no limit), deg (0, 30], "
+               "or 'peak' (the simulation tire's peak at the static front load)"})
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, ok in (("steer_profile", STEER_PROFILES), ("model", MODELS)):
+            if getattr(self, name) not in ok:
+                raise InputError(f"PreviewDriver: {name} = {getattr(self, name)!r}; valid: "
+                                 f"{', '.join(ok)}")
+        ref = self.reference_point
+        if ref != "neutral":
+            object.__setattr__(self, "reference_point", Bound(-10, 10, "m").check(
+                "reference_point", ref, "PreviewDriver (or 'neutral')"))
+        lim = self.front_slip_limit
+        if lim is not None and lim != "peak":
+            object.__setattr__(self, "front_slip_limit", Bound(0, 30, "deg", lo_open=True).check(
+                "front_slip_limit", lim, "PreviewDriver (or None, 'peak')"))
+
+    def describe(self) -> str:
+        opts = [o for o, on in (
+            ("steer ramp", self.steer_profile == "ramp"),
+            ("saturating model", self.model == "saturating"),
+            ("neutral point steered" if self.reference_point == "neutral" else
+             f"point {self.reference_point:g} m ahead of the c.g. steered",
+             self.reference_point != 0.0),
+            (f"front slip limit {self.front_slip_limit}"
+             + ("" if self.front_slip_limit == "peak" else " deg"),
+             self.front_slip_limit is not None)) if on]
+        return super().describe() + (f" [{', '.join(opts)}]" if opts else "")
+
+    def neutral_point(self, vehicle: Vehicle, speed: float, tire=None) -> float:
+        """The model's point of no steady-state sideslip at ``speed`` (m/s): m ahead of the
+        c.g. (negative behind), within [-lr, lf] (:func:`.driver_kernels.neutral_point`)."""
+        b = self.params(vehicle, tire)
+        return float(neutral_point(max(speed, 1.0), model_tuple(b, max(speed, 1.0))))
 
     def params(self, vehicle: Vehicle, tire=None) -> np.ndarray:
         """The driver's block (N_CD,), layout ``CD_*``; ``tire`` the simulation's (name, code,
-        Pacejka89), whose cornering stiffness at the static loads the model takes by default."""
+        Pacejka89), whose cornering stiffness at the static loads the model takes by default
+        (and its peak force and slip angle, for the saturating model and the 'peak' limit)."""
         b = self._block(vehicle, DRV_MACADAM)
         b[LC.CD_PREVIEW] = self.preview
         if not float(self.points).is_integer():
             raise InputError(f"PreviewDriver: points = {self.points!r} must be an integer in "
                              "[1, 100]")
         b[LC.CD_NPOINTS] = self.points
+        b[LC.CD_RAMP] = 1.0 if self.steer_profile == "ramp" else 0.0
+        ref = self.reference_point
+        b[LC.CD_XREF] = math.nan if ref == "neutral" else ref
         xg = vehicle.composite_cg_x
         b[LC.CD_MASS] = vehicle.total_mass
         b[LC.CD_IZ] = vehicle.yaw_inertia_total - vehicle.total_mass * xg**2
@@ -279,7 +340,29 @@ class PreviewDriver(_Driver):
         pf, pr = plant_stiffnesses(vehicle, tire)
         b[LC.CD_CF] = 2.0 * pf if cf is None else cf
         b[LC.CD_CR] = 2.0 * pr if cr is None else cr
+        sat = tire_saturation(vehicle, tire)
+        b[LC.CD_FMAX_F], b[LC.CD_FMAX_R] = sat[:2] if self.model == "saturating" else (0, 0)
+        b[LC.CD_PEAK_SLIP] = sat[2]
+        lim = self.front_slip_limit
+        b[LC.CD_MAX_SLIP] = (0.0 if lim is None else sat[2] if lim == "peak"
+                             else math.radians(lim))
         return b
+
+
+def tire_saturation(vehicle: Vehicle, tire=None) -> tuple[float, float, float]:
+    """(front, rear) axle peak lateral force (N, both tires) and the front tire's slip angle
+    at its peak (rad), of the simulation's tire (name, code, tire object; default pacejka) at
+    the static loads, pure slip, zero camber; (0, 0, 0) for a linear tire (no peak)."""
+    name, _, model = tire if tire is not None else ("pacejka", None, None)
+    if name in ("linear", "linear-fixed"):
+        return 0.0, 0.0, 0.0
+    from ..tires import Pacejka89
+
+    model = model or Pacejka89()
+    fz = vehicle.static_wheel_loads
+    alpha = np.linspace(0.0, 0.6, 1201)
+    fy = np.abs(np.asarray(model.fy_pure(np.full(alpha.size, fz[0]), alpha)))
+    return 2.0 * model.peak_y(fz[0]), 2.0 * model.peak_y(fz[2]), float(alpha[np.argmax(fy)])
 
 
 DRIVERS = (PointFollower, PreviewDriver)

@@ -193,12 +193,21 @@ DRIVER_PARAMS = Layout("path-following driver parameters (the last block of the 
     scalar("kd", "rad s/m", "point follower: derivative gain"),
     scalar("preview", "s", "optimal preview: preview time T"),
     scalar("npoints", "-", "optimal preview: error points over (0, T]"),
+    scalar("xref", "m", "optimal preview: the steered point's distance ahead of the c.g. "
+           "(NaN: the point of zero steady-state sideslip at the current speed)"),
+    scalar("ramp", "-", "optimal preview: 1: the steer over the window a ramp d0 + d1 t / T, "
+           "0: constant"),
     scalar("mass", "kg", "optimal preview model: total mass"),
     scalar("iz", "kg m^2", "optimal preview model: yaw inertia"),
     scalar("lf", "m", "optimal preview model: c.g. to front axle"),
     scalar("lr", "m", "optimal preview model: c.g. to rear axle"),
     scalar("cf", "N/rad", "optimal preview model: front axle cornering stiffness"),
     scalar("cr", "N/rad", "optimal preview model: rear axle cornering stiffness"),
+    scalar("fmax_f", "N", "optimal preview model: front axle force limit (0: linear)"),
+    scalar("fmax_r", "N", "optimal preview model: rear axle force limit (0: linear)"),
+    scalar("peak_slip", "rad", "optimal preview model: the front tire's peak slip angle (the "
+           "saturating law's bound)"),
+    scalar("max_slip", "rad", "front slip angle the steer may demand at most (0: no limit)"),
     scalar("lag", "s", "first-order steering lag (0: none)"),
     scalar("max_steer", "rad", "road-wheel steer limit"),
     scalar("max_rate", "rad/s", "road-wheel steer rate limit (0: none)"),

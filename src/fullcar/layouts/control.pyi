@@ -323,59 +323,80 @@ CD_PREVIEW: int  # = 9
 # before it): optimal preview: error points over (0, T] [-]
 CD_NPOINTS: int  # = 10
 # path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): optimal preview: the steered point's distance ahead of the c.g. (NaN: the point of
+# zero steady-state sideslip at the current speed) [m]
+CD_XREF: int  # = 11
+# path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): optimal preview: 1: the steer over the window a ramp d0 + d1 t / T, 0: constant
+# [-]
+CD_RAMP: int  # = 12
+# path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: total mass [kg]
-CD_MASS: int  # = 11
+CD_MASS: int  # = 13
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: yaw inertia [kg m^2]
-CD_IZ: int  # = 12
+CD_IZ: int  # = 14
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: c.g. to front axle [m]
-CD_LF: int  # = 13
+CD_LF: int  # = 15
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: c.g. to rear axle [m]
-CD_LR: int  # = 14
+CD_LR: int  # = 16
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: front axle cornering stiffness [N/rad]
-CD_CF: int  # = 15
+CD_CF: int  # = 17
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): optimal preview model: rear axle cornering stiffness [N/rad]
-CD_CR: int  # = 16
+CD_CR: int  # = 18
+# path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): optimal preview model: front axle force limit (0: linear) [N]
+CD_FMAX_F: int  # = 19
+# path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): optimal preview model: rear axle force limit (0: linear) [N]
+CD_FMAX_R: int  # = 20
+# path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): optimal preview model: the front tire's peak slip angle (the saturating law's
+# bound) [rad]
+CD_PEAK_SLIP: int  # = 21
+# path-following driver parameters (the last block of the controller vector; its path table sits
+# before it): front slip angle the steer may demand at most (0: no limit) [rad]
+CD_MAX_SLIP: int  # = 22
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): first-order steering lag (0: none) [s]
-CD_LAG: int  # = 17
+CD_LAG: int  # = 23
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): road-wheel steer limit [rad]
-CD_MAX_STEER: int  # = 18
+CD_MAX_STEER: int  # = 24
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): road-wheel steer rate limit (0: none) [rad/s]
-CD_MAX_RATE: int  # = 19
+CD_MAX_RATE: int  # = 25
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): 1: speed control on [-]
-CD_SPEED_ON: int  # = 20
+CD_SPEED_ON: int  # = 26
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): held speed (NaN: the speed at the first sample) [m/s]
-CD_V_REF: int  # = 21
+CD_V_REF: int  # = 27
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): ramp of the speed reference after the start [m/s^2]
-CD_ACCEL: int  # = 22
+CD_ACCEL: int  # = 28
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): speed control: total wheel torque per m/s of speed error [N m s/m]
-CD_KPV: int  # = 23
+CD_KPV: int  # = 29
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): speed control: total wheel torque per m of integrated error [N m/m]
-CD_KIV: int  # = 24
+CD_KIV: int  # = 30
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): path station where the speed control releases (coasting) [m]
-CD_RELEASE: int  # = 25
+CD_RELEASE: int  # = 31
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): drive torque limit per wheel [N m]
-CD_MAX_DRIVE: int  # = 26
+CD_MAX_DRIVE: int  # = 32
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): brake torque limit per wheel [N m]
-CD_MAX_BRAKE: int  # = 27
+CD_MAX_BRAKE: int  # = 33
 # path-following driver parameters (the last block of the controller vector; its path table sits
 # before it): end of the layout (its length from 0)
-N_CD: int  # = 28
+N_CD: int  # = 34
 PATH_ROW: Layout
 # path table row: global X of the path point [m]
 PT_X: int  # = 0

@@ -19,8 +19,6 @@ import numpy as np
 
 from .. import maneuvers as M
 from ..control import Path
-from ..control import PreviewDriver
-from ..control import SpeedControl
 from ..control.protocol import describe_control
 from ..errors import Bound
 from ..errors import InputError
@@ -33,20 +31,26 @@ from .corridor import Corridor
 from .corridor import PlannedPath
 from .corridor import plan_path
 from .corridor import point_mass_bound
+from .iso3888_drivers import APPROACH
+from .iso3888_drivers import DRIVERS
+from .iso3888_drivers import SPEED_BIN_KPH
+from .iso3888_drivers import centreline_driver
+from .iso3888_drivers import heading_envelope
 
-APPROACH = 30.0
-"""m of straight path before the entry of section 1 (the car starts there at the test speed)."""
 RUN_OUT = 30.0
 """m driven after the last section."""
-DRIVER_MARGIN = 0.05
-"""m the planned path keeps every body corner inside the lines (the driver's tracking)."""
-CURVATURE_RATE = 0.003
-"""1/m per m: the planned path's largest change of curvature (widened by 1.5 until a path
-exists for the body)."""
-SIDESLIP_ARMS = (1.0, 1.0 / 3.0)
-"""The body's heading on the planned path may lag the path's by up to the first times lr kappa
-(lr the c.g.-to-rear-axle distance: the kinematic sideslip of a slow car) and lead it by up to
-the second times lr kappa (a car at high lateral acceleration)."""
+DRIVER_MARGIN = {1: 0.05, 2: 0.03}
+"""m, per part: the planned path keeps every body corner this far inside the lines (the
+driver's tracking error; part 2's tight course pays for it in curvature, part 1's long one,
+where the tracking limits, does not; docs/procedures.md)."""
+CURVATURE_RATE = {1: 0.003, 2: 0.0045}
+"""1/m per m, per part: the planned path's largest change of curvature (widened by 1.5 until a
+path exists for the body)."""
+PLAN_LEAD = 10.0
+"""m of the path planned before the entry of section 1 and after the end of section 5 (the
+rest of the approach and the run-out straight)."""
+GRID_CHUNK = 4
+"""Speeds of the search's 10 km/h grid run per batch, upward, until one fails above a pass."""
 MIN_SPEED_FRACTION = 0.5
 """The run fails when its speed falls below this fraction of its entry speed before the course
 end (a car braked to a crawl, by its ESC or a spin, has not avoided the obstacle at speed)."""
@@ -77,12 +81,14 @@ class Section:
 
 @dataclass(frozen=True)
 class Course:
-    """A cone course: its gated sections in x order (the gaps between them are free)."""
+    """A cone course: its gated sections in x order (the gaps between them are free), and the
+    part of ISO 3888 it is."""
 
     name: str
     width: float
     sections: tuple[Section, ...]
     definition: str = ""
+    part: int = 2
 
     @property
     def length(self) -> float:
@@ -104,14 +110,24 @@ class Course:
         """The gated sections as a :class:`.corridor.Corridor` (course coordinates)."""
         return Corridor.of_sections(self.sections)
 
-    def planned_path(self, car: Vehicle) -> tuple[Path, PlannedPath]:
-        """The driver's path for ``car`` (simulation coordinates) and the plan it comes from:
-        least peak curvature with every body corner :data:`DRIVER_MARGIN` inside the lines,
-        for a body heading within the :data:`SIDESLIP_ARMS` envelope, the curvature changing by
-        at most :data:`CURVATURE_RATE` (x 1.5 until feasible; :func:`.corridor.plan_path`).
-        Planned once per course and body in a process."""
-        p = _planned(self, _corners(car), tuple(a * car.cg_to_rear_axle for a in SIDESLIP_ARMS))
-        return Path(p.x + APPROACH, p.y, name=f"{self.name}, planned"), p
+    def planned_path(self, car: Vehicle, speed_kph: float, *,
+                     tire="combined") -> tuple[Path, PlannedPath]:
+        """The driver's path for ``car`` at entry speeds in the bin of ``speed_kph`` (km/h;
+        :data:`SPEED_BIN_KPH`), in simulation coordinates, and the plan it comes from: least
+        peak curvature with every body corner :data:`DRIVER_MARGIN` inside the lines, the
+        body's heading the path's at the driver model's neutral points over the bin's speeds
+        (:func:`heading_envelope`), the curvature changing by at most
+        :data:`CURVATURE_RATE` (x 1.5 until feasible; :func:`.corridor.plan_path`); straight
+        before and after the planned stretch (:data:`PLAN_LEAD`). Planned once per course,
+        body and envelope in a process."""
+        pts = heading_envelope(car, speed_kph, tire)
+        p = _planned(self, _corners(car), tuple(round(d, 6) for d in pts))
+        x0, x1 = -APPROACH, self.length + RUN_OUT
+        slope = (p.y[-1] - p.y[-2]) / (p.x[-1] - p.x[-2])
+        head, tail = int(p.x[0] > x0 + 1e-6), int(p.x[-1] < x1 - 1e-6)
+        x = np.concatenate([[x0]] * head + [p.x] + [[x1]] * tail)
+        y = np.concatenate([[0.0]] * head + [p.y] + [[p.y[-1] + slope * (x1 - p.x[-1])]] * tail)
+        return Path(x + APPROACH, y, name=f"{self.name}, planned"), p
 
     def bound(self, car: Vehicle):
         """The point-mass bound (:func:`.corridor.point_mass_bound`) for ``car``'s body and
@@ -153,14 +169,14 @@ def _corners(car: Vehicle) -> tuple:
     return tuple((float(bx), float(by)) for bx, by in car.body_corners)
 
 
-@functools.lru_cache(maxsize=32)
-def _planned(crs: Course, corners: tuple, arms: tuple) -> PlannedPath:
-    rate = CURVATURE_RATE
+@functools.lru_cache(maxsize=64)
+def _planned(crs: Course, corners: tuple, points: tuple) -> PlannedPath:
+    rate = CURVATURE_RATE[crs.part]
     while True:
         try:
-            return plan_path(crs.corridor(), corners, x_start=-APPROACH,
-                             x_end=crs.length + RUN_OUT, margin=DRIVER_MARGIN,
-                             curvature_rate=rate, sideslip_arms=arms)
+            return plan_path(crs.corridor(), corners, x_start=-PLAN_LEAD,
+                             x_end=crs.length + PLAN_LEAD, margin=DRIVER_MARGIN[crs.part],
+                             curvature_rate=rate, heading_points=points)
         except InputError:
             rate *= 1.5
             if rate > 1.0:
@@ -205,43 +221,25 @@ def course(part: int, width: float, *, offset: float = 3.5,
     secs = (Section("1", e0, e1, -w1 / 2, w1 / 2),
             Section("3", e2, e3, r3, r3 + w3),
             Section("5", e4, e5, -w1 / 2, -w1 / 2 + w5))
-    return Course(name, width, secs, defn)
+    return Course(name, width, secs, defn, part)
 
 
-def corridor_driver(path: Path, part: int) -> PreviewDriver:
-    """The procedure's driver (``driver="corridor"``) on the planned path
-    (:meth:`Course.planned_path`): MacAdam optimal preview over 0.2 s (10 points, no lag) within
-    a steering robot's limits (720 deg, 1,000 deg/s at the steering wheel); the speed held at
-    the start's, released at the entry of section 1 for part 2 (coasting), held throughout for
-    part 1."""
-    release = APPROACH if part == 2 else None
-    return PreviewDriver(path=path, preview=0.2, points=10, lag=0.0, max_swa_deg=720.0,
-                         max_swa_rate_deg_s=1000.0,
-                         speed=SpeedControl(release_station=release))
-
-
-def centreline_driver(path: Path, part: int) -> PreviewDriver:
-    """The earlier driver (``driver="centreline"``, fullcar 0.2): MacAdam optimal preview over
-    0.6 s on the course's centre line (:meth:`Course.path`), no steering limits beyond the
-    defaults; it cuts the corners (docs/procedures.md)."""
-    release = APPROACH if part == 2 else None
-    return PreviewDriver(path=path, preview=0.6, points=10, lag=0.0,
-                         speed=SpeedControl(release_station=release))
-
-
-DRIVERS = {"corridor": corridor_driver, "centreline": centreline_driver}
-"""The procedure's drivers by name."""
-
-
-def _driver(driver, crs: Course, car: Vehicle, part: int):
-    """The driver object for ``driver`` (a name of :data:`DRIVERS`, a driver object, or a
-    function (planned path, part) -> driver)."""
-    if isinstance(driver, str):
-        if driver not in DRIVERS:
-            raise InputError(f"iso3888: unknown driver {driver!r}; valid: {', '.join(DRIVERS)}")
-        path = crs.path() if driver == "centreline" else crs.planned_path(car)[0]
-        return DRIVERS[driver](path, part)
-    return driver(crs.planned_path(car)[0], part) if callable(driver) else driver
+def _drivers(driver, crs: Course, car: Vehicle, part: int, tire, speeds) -> list:
+    """[(driver object, the speeds it drives)] for ``driver`` (a name of :data:`DRIVERS`, a
+    driver object, or a function (planned path, part) -> driver): the planned-path drivers one
+    per speed bin (:meth:`Course.planned_path`), the others one for all."""
+    if isinstance(driver, str) and driver not in DRIVERS:
+        raise InputError(f"iso3888: unknown driver {driver!r}; valid: {', '.join(DRIVERS)}")
+    if driver == "centreline":
+        return [(centreline_driver(crs.path(), part), list(speeds))]
+    if not (driver == "corridor" or callable(driver)):
+        return [(driver, list(speeds))]
+    make = DRIVERS["corridor"] if driver == "corridor" else driver
+    bins = {}
+    for v in speeds:
+        bins.setdefault(math.floor(v / SPEED_BIN_KPH), []).append(v)
+    return [(make(crs.planned_path(car, vs[0], tire=tire)[0], part), vs)
+            for vs in bins.values()]
 
 
 def _path_points(drv, approach: float, step: float = 1.0) -> list | None:
@@ -295,6 +293,7 @@ def failure_reasons(result, strikes: list[dict], crs: Course, *,
 
 
 def _runs(car, crs, speeds_kph, control, tire, drv):
+    """One batch of runs of driver ``drv`` at ``speeds_kph``: (rows, results)."""
     ctrl = [drv] + ([] if control in (None, "none") else
                     (list(control) if isinstance(control, (list, tuple)) else [control]))
     duration = (APPROACH + crs.length + RUN_OUT) / (min(speeds_kph) / 3.6)
@@ -318,40 +317,59 @@ def _runs(car, crs, speeds_kph, control, tire, drv):
     return rows, res
 
 
+def _search_batch(car, crs, speeds, part, how):
+    """Runs at ``speeds`` (km/h) with ``how`` = (control, tire, driver): [(row, result,
+    driver)], one batch per driver (:func:`_drivers`)."""
+    control, tire, driver = how
+    out = []
+    for drv, vs in _drivers(driver, crs, car, part, tire, speeds):
+        rows, res = _runs(car, crs, vs, control, tire, drv)
+        out += [(row, r, drv) for row, r in zip(rows, res, strict=True)]
+    return out
+
+
+def _bracket(done) -> tuple[float | None, list[float]]:
+    """(the first failure above a pass, the passes below it) of the runs so far."""
+    by = sorted(done, key=lambda t: t[0]["speed_kph"])
+    first_fail = next((r["speed_kph"] for r, _, _ in by if not r["pass"]
+                       and any(p["pass"] for p, _, _ in by if p["speed_kph"] < r["speed_kph"])),
+                      None)
+    passes = [r["speed_kph"] for r, _, _ in by if r["pass"]
+              and (first_fail is None or r["speed_kph"] < first_fail)]
+    return first_fail, passes
+
+
 def highest_speed(car: Vehicle, part: int, *, control=None, tire: str = "combined",
                   speeds_kph=(20.0, 130.0), resolution_kph: float = 0.5, driver="corridor",
                   course_kw=None):
-    """The highest entry speed (km/h) passed (no :func:`failure_reasons`): a grid of 10 km/h
-    steps over ``speeds_kph`` run as one batch, then k-section (8 speeds per batch) between the
-    last pass below the first failure and that failure, to ``resolution_kph``. Returns (speed
-    or None when the lowest speed fails, every row, the course, the runs, the driver)."""
+    """The highest entry speed (km/h) passed (no :func:`failure_reasons`): the 10 km/h grid
+    over ``speeds_kph`` run upward :data:`GRID_CHUNK` speeds at a time until a speed fails
+    above a pass, then k-section (8 speeds per round) between the last pass below the first
+    failure and that failure, to ``resolution_kph``. Returns (speed or None when no speed
+    passed below a failure, every run as (row, result, driver) in speed order, the course)."""
     lo, hi = (Bound(10, 250, "km/h").check(f"speeds_kph[{i}]", v, "iso3888")
               for i, v in enumerate(speeds_kph))
     if not lo < hi:
         raise InputError(f"iso3888: speeds_kph = {speeds_kph!r} must be increasing")
     resolution_kph = Bound(0.01, 10, "km/h").check("resolution_kph", resolution_kph, "iso3888")
     crs = course(part, car.width, **(course_kw or {}))
-    drv = _driver(driver, crs, car, part)
-    grid = list(np.arange(lo, hi + 1e-9, 10.0))
-    rows, runs = [], []
+    how = (control, tire, driver)
+    grid = [float(v) for v in np.arange(lo, hi + 1e-9, 10.0)]
+    done = []
+    for k in range(0, len(grid), GRID_CHUNK):
+        done += _search_batch(car, crs, grid[k:k + GRID_CHUNK], part, how)
+        if _bracket(done)[0] is not None:
+            break
     step = 10.0
     while True:
-        new, res = _runs(car, crs, grid, control, tire, drv)
-        rows += new
-        runs += list(zip(grid, res, strict=True))
-        by = sorted(rows, key=lambda r: r["speed_kph"])
-        first_fail = next((r["speed_kph"] for r in by if not r["pass"]
-                           and any(p["pass"] for p in by if p["speed_kph"] < r["speed_kph"])),
-                          None)
-        passes = [r["speed_kph"] for r in by if r["pass"]
-                  and (first_fail is None or r["speed_kph"] < first_fail)]
+        first_fail, passes = _bracket(done)
         if not passes or first_fail is None or step <= resolution_kph:
             break
         best = max(passes)
         step = (first_fail - best) / 9.0
-        grid = list(best + step * np.arange(1, 9))
+        done += _search_batch(car, crs, list(best + step * np.arange(1, 9)), part, how)
     best = max(passes) if passes else None
-    return best, by, crs, runs, drv
+    return best, sorted(done, key=lambda t: t[0]["speed_kph"]), crs
 
 
 def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined",
@@ -365,19 +383,15 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
     if not isinstance(car, Vehicle):
         raise InputError(f"iso3888(): car must be a fullcar Vehicle, got {type(car).__name__}")
     kw = {"offset_definition": offset_definition} if part == 1 else {}
-    best, rows, crs, runs, drv = highest_speed(car, part, control=control, tire=tire,
-                                               speeds_kph=speeds_kph,
-                                               resolution_kph=resolution_kph, driver=driver,
-                                               course_kw=kw)
-    keep = {}
-    for v, r in runs:
-        keep[round(float(v), 3)] = r
-    records = []
-    for v in sorted(keep):
-        row = next(x for x in rows if round(x["speed_kph"], 3) == v)
-        r = keep[v]
-        records.append(RunRecord(f"iso3888_{part}_{v:.2f}kph", r,
-                                 np.degrees(r["steer"]) * car.steering_ratio, row))
+    best, done, crs = highest_speed(car, part, control=control, tire=tire,
+                                    speeds_kph=speeds_kph, resolution_kph=resolution_kph,
+                                    driver=driver, course_kw=kw)
+    rows = [row for row, _, _ in done]
+    records = [RunRecord(f"iso3888_{part}_{row['speed_kph']:.2f}kph", r,
+                         np.degrees(r["steer"]) * car.steering_ratio, row)
+               for row, r, _ in done]
+    shown = next((t for t in done if t[0]["speed_kph"] == best), done[0])
+    drv = shown[2]
     lanes = [{"section": s.name, "x0_m": s.x0, "x1_m": s.x1, "y_right_m": s.y_right,
               "y_left_m": s.y_left} for s in crs.sections]
     bound = crs.bound(car)
@@ -400,8 +414,13 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
                         "speed": "held by the driver's PI to the entry; "
                         + ("coasting from the entry (Annex A)" if part == 2 else
                            "held through the course"),
-                        "search": f"10 km/h grid over {speeds_kph}, then 8 speeds per batch "
-                        f"to {resolution_kph:g} km/h; the highest pass below the first failure",
+                        "search": f"10 km/h grid over {speeds_kph} upward until a failure "
+                        f"above a pass, then 8 speeds per round to {resolution_kph:g} km/h; the "
+                        "highest pass below the first failure",
+                        "driver_path": ("planned per " f"{SPEED_BIN_KPH:g} km/h bin of entry "
+                                        "speed (the path drawn: the highest pass's)"
+                                        if driver == "corridor" or callable(driver)
+                                        else "one for every speed"),
                         "strike": "a body corner (roll and pitch neglected) outside a gated "
                         "section's lines within its x-range",
                         "failure": "a validity event, a spin (sideslip > "
