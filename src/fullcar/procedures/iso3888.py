@@ -379,7 +379,8 @@ def iso3888(car: Vehicle, *, part: int = 2, control=None, tire: str = "combined"
     standard's result), the point-mass bound beside it (:meth:`Course.bound`) and every run
     with its pass flag, the reason it failed and its cone strikes. ``pass`` is True when some
     speed in the range passed. ``driver``: a name of :data:`DRIVERS` ("corridor", the default,
-    or "centreline"), a driver object, or a function (planned path, part) -> driver."""
+    or "centreline"), a driver object, or a function (planned path, part) -> driver (called
+    with the path of each speed bin, :meth:`Course.planned_path`)."""
     if not isinstance(car, Vehicle):
         raise InputError(f"iso3888(): car must be a fullcar Vehicle, got {type(car).__name__}")
     kw = {"offset_definition": offset_definition} if part == 1 else {}
