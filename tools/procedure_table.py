@@ -89,7 +89,7 @@ def driver_rows() -> None:
             return dataclasses.replace(corridor_driver(path, part), **changes)
         return make
 
-    def macadam(path, part):  # the corridor driver of fullcar 0.3.0
+    def macadam(path, part):  # the corridor driver before these options
         return PreviewDriver(path=path, preview=0.2, points=10, max_swa_rate_deg_s=1000.0,
                              speed=SpeedControl(release_station=APPROACH if part == 2
                                                 else None))
@@ -102,7 +102,8 @@ def driver_rows() -> None:
                ("preview 0.4 s", variant(preview=0.4)),
                ("preview 0.8 s", variant(preview=0.8)),
                ("+ 0.05 s steering lag", variant(lag=0.05)),
-               ("MacAdam 0.2 s, linear, constant (0.3.0's corridor driver)", macadam),
+               ("the previous corridor driver (MacAdam 0.2 s, linear, constant steer)",
+                macadam),
                ("centreline (0.2: MacAdam 0.6 s on the centre line)", "centreline")]
     print("| driver | sedan -2 passive | sedan -2 ESC | sedan -1 passive | sedan -1 ESC |")
     print("|---|---|---|---|---|")
