@@ -89,7 +89,7 @@ def test_highest_speed_is_bracketed_by_a_failure(part):
     it on the grid passed; ISO 3888-2 coasts from the entry (entry speed = start speed), ISO
     3888-1 holds it."""
     car = fullcar.vehicle("neutral")
-    v = iso3888(car, part=part, resolution_kph=1.0)
+    v = iso3888(car, part=part, resolution_kph=1.0, speeds_kph=(40.0, 130.0))
     best = v["highest_speed_kph"]
     assert v["pass"] and best is not None
     runs = {r["speed_kph"]: r for r in v["runs"]}
