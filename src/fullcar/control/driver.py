@@ -340,10 +340,11 @@ class PreviewDriver(_Driver):
         pf, pr = plant_stiffnesses(vehicle, tire)
         b[LC.CD_CF] = 2.0 * pf if cf is None else cf
         b[LC.CD_CR] = 2.0 * pr if cr is None else cr
-        sat = tire_saturation(vehicle, tire)
+        lim = self.front_slip_limit
+        sat = (tire_saturation(vehicle, tire) if self.model == "saturating" or lim == "peak"
+               else (0.0, 0.0, 0.0))  # the tire's peak only where an option reads it
         b[LC.CD_FMAX_F], b[LC.CD_FMAX_R] = sat[:2] if self.model == "saturating" else (0, 0)
         b[LC.CD_PEAK_SLIP] = sat[2]
-        lim = self.front_slip_limit
         b[LC.CD_MAX_SLIP] = (0.0 if lim is None else sat[2] if lim == "peak"
                              else math.radians(lim))
         return b

@@ -71,16 +71,6 @@ class Corridor:
         return (np.where(off, np.nan, self.y_right[idx]),
                 np.where(off, np.nan, self.y_left[idx]))
 
-    def limits(self, X: float) -> tuple[float, float] | None:
-        """(y_right, y_left) at course position X (m), None where free or off the grid."""
-        start, stop, n = float(self.x.min()), float(self.x.max()), self.x.size
-        if X < start - 1e-9 or X > stop + 1e-9:
-            return None
-        i = min(max(int(round((X - start) / (stop - start) * (n - 1))), 0), n - 1)
-        if math.isnan(self.y_right[i]):
-            return None
-        return float(self.y_right[i]), float(self.y_left[i])
-
 
 @dataclass(frozen=True)
 class PlannedPath:
@@ -148,7 +138,7 @@ def plan_path(corridor: Corridor, corners, *, x_start: float, x_end: float,
     inner = np.arange(1, n - 1)
     for it in range(ITERATIONS):
         wk = np.cos(psi) ** 3 / ds**2  # kappa_i = wk_i (y_{i+1} - 2 y_i + y_{i-1})
-        rows = _Rows(n)
+        rows = _Rows()
         # variables: y (n), t, u (n) with |kappa_i| <= u_i <= t
         k = wk[inner]
         u = n + 1 + inner
@@ -180,8 +170,7 @@ def plan_path(corridor: Corridor, corners, *, x_start: float, x_end: float,
 class _Rows:
     """Rows of a sparse inequality system A z <= b, built a block of rows at a time."""
 
-    def __init__(self, n: int):
-        self.n = n
+    def __init__(self):
         self.rows, self.cols, self.vals, self.ub = [], [], [], []
         self.count = 0
 
